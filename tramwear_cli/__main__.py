@@ -1,0 +1,3 @@
+from tramwear_cli.cli import app
+
+app(prog_name="tramwear")
