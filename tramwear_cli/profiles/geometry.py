@@ -1,0 +1,22 @@
+"""Wheelset and track geometry shared by the profiles, the vehicle model and the contact search.
+
+One source of truth for these constants; values adopted from reference/tram-data.md §12.1–12.2.
+"""
+
+TRACK_GAUGE_M = 1.435
+"""Nominal track gauge, measured 10 mm below the top of rail (tram-data.md T1, T2)."""
+
+NOMINAL_ROLLING_RADIUS_M = 0.32
+"""Nominal rolling radius r0 at the tape circle: Ø 640 mm, the middle of the 600–680 mm
+range (tram-data.md §12.2, W13)."""
+
+HALF_CONTACT_SPACING_M = 0.75
+"""L_c: half the lateral distance between the tape circles (nominal contact points) of the
+two wheels of a wheelset (tram-data.md §12.4, standard-gauge practice)."""
+
+BACK_TO_BACK_M = 1.380
+"""Distance between the inner faces of the two wheels (tram-data.md W14)."""
+
+WHEELSET_GAUGE_M = 1.425
+"""Distance between the flange faces measured 10 mm above the running circle: 10 mm total
+flangeway play on 1435 mm gauge (tram-data.md W14)."""
