@@ -1,0 +1,136 @@
+"""Scenario schema: valid files, defaults, and every kind of user error (issue 2)."""
+
+from pathlib import Path
+
+import pytest
+
+from tramwear_cli.scenario import ScenarioError, load_scenario, scenario_from_dict
+from tramwear_cli.track.speed import curving_speed_mps
+
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+
+
+def load(raw, **kw):
+    return scenario_from_dict(raw, source="f.yaml", **kw)
+
+
+@pytest.mark.parametrize("name", ["r60", "flexibility", "smoke"])
+def test_shipped_scenarios_are_valid(name):
+    scenario = load_scenario(SCENARIOS / f"{name}.yaml")
+    assert scenario.name == name
+    assert scenario.cases()
+
+
+def test_r60_is_the_design_baseline():
+    (case,) = load_scenario(SCENARIOS / "r60.yaml").cases()
+    d = case.to_dict()
+    assert d["track"]["curve_radius_m"] == 60.0
+    assert d["vehicle"] == {"flexibility": "D", "axle_stiffness_factor": 1.0, "wheelset": "irw"}
+    assert d["contact"]["friction"] == "I"
+    assert d["excitation"]["orders"] == list(range(1, 46))
+    assert d["excitation"]["wheels"] == ["front_outer", "front_inner"]
+    # v = sqrt(0.65 * 60) = 22.5 km/h (tram-data.md C8)
+    assert d["operation"]["speed_mps"] * 3.6 == pytest.approx(22.5, abs=0.05)
+    assert d["case_id"] == case.case_id
+
+
+def test_defaults_fill_an_empty_base():
+    (case,) = load({"name": "x"}).cases()
+    d = case.to_dict()
+    assert set(d) == {"track", "operation", "vehicle", "contact", "excitation", "solver", "case_id"}
+    assert d["operation"]["lateral_acceleration_mps2"] == 0.65
+    assert d["operation"]["speed_mps"] == pytest.approx(curving_speed_mps(60.0, 0.65))
+    assert d["solver"]["fastsim_grid"] == [10, 10]
+    assert d["excitation"]["amplitude_m"] == 1.0e-6
+
+
+def test_speed_kmh_and_straight_track():
+    (case,) = load({"name": "x", "base": {"track": {"curve_radius_m": None}, "operation": {"speed_kmh": 36}}}).cases()
+    assert case.speed_mps == pytest.approx(10.0)
+    assert case.to_dict()["operation"]["lateral_acceleration_mps2"] is None
+
+
+def test_yaml_exponent_without_dot_is_a_number():
+    # PyYAML reads 1e-6 as a string; the schema must still take it as a number.
+    (case,) = load({"name": "x", "base": {"excitation": {"amplitude_m": "1e-6"}}}).cases()
+    assert case.to_dict()["excitation"]["amplitude_m"] == 1e-6
+
+
+def test_profile_file_path_relative_to_the_scenario(tmp_path):
+    (tmp_path / "wheel.txt").write_text("0 0\n1 0\n")
+    (case,) = load({"name": "x", "base": {"contact": {"wheel_profile": "wheel.txt"}}}, base_dir=tmp_path).cases()
+    assert case.to_dict()["contact"]["wheel_profile"] == str((tmp_path / "wheel.txt").resolve())
+
+
+@pytest.mark.parametrize(
+    "raw, match",
+    [
+        ({"name": "x", "base": {"vehicle": {"flexibilty": "D"}}},
+         r"f\.yaml: base\.vehicle\.flexibilty: unknown key 'flexibilty'; did you mean 'flexibility'\? Allowed keys: flexibility, axle"),
+        ({"name": "x", "base": {"vehcle": {}}}, r"f\.yaml: base: unknown key 'vehcle'; did you mean 'vehicle'\?"),
+        ({"nme": "x"}, r"f\.yaml: unknown key 'nme'; did you mean 'name'\?"),
+        ({"name": "x", "base": {"vehicle": {"flexibility": "E"}}},
+         r"base\.vehicle\.flexibility: 'E' is not allowed; allowed: A, B, C, D"),
+        ({"name": "x", "base": {"vehicle": {"wheelset": "rigid"}}}, r"base\.vehicle\.wheelset: 'rigid' is not allowed; allowed: irw, solid"),
+        ({"name": "x", "base": {"contact": {"friction": "V"}}}, r"base\.contact\.friction: 'V' is not allowed; allowed: I, II, III, IV"),
+        ({"name": "x", "base": {"track": {"curve_radius_m": -5}}}, r"base\.track\.curve_radius_m: Input should be greater than 0, got -5"),
+        ({"name": "x", "base": {"track": {"curve_radius_m": "abc"}}}, r"base\.track\.curve_radius_m: .*valid number.*'abc'"),
+        ({"name": "x", "base": {"vehicle": {"axle_stiffness_factor": True}}}, r"axle_stiffness_factor: True is not a number"),
+        ({"name": "x", "base": {"solver": {"revolutions": 2.5}}}, r"base\.solver\.revolutions: .*integer.*2\.5"),
+        ({"name": "x", "base": {"solver": {"fastsim_grid": [10, 1]}}}, r"base\.solver\.fastsim_grid\[1\]: .*greater than or equal to 2"),
+        ({"name": "x", "base": {"solver": {"circumferential_bins": 50}}},
+         r"base\.solver\.circumferential_bins: 50 bins cannot resolve order 45; need more than 90"),
+        ({"name": "x", "base": {"excitation": {"orders": "10-5"}}}, r"base\.excitation\.orders: order range '10-5' runs backwards"),
+        ({"name": "x", "base": {"excitation": {"wheels": ["front_outr"]}}},
+         r"base\.excitation\.wheels: wheel 'front_outr' is not allowed; allowed: front_outer, front_inner, rear_outer, rear_inner"),
+        ({"name": "x", "base": {"track": {"curve_radius_m": None}}},
+         r"base\.operation\.speed_kmh: straight track \(track\.curve_radius_m: null\) needs operation\.speed_kmh"),
+        ({"name": "x", "base": {"operation": {"speed_kmh": 20, "lateral_acceleration_mps2": 0.5}}},
+         r"base\.operation: give either speed_kmh \(20\) or lateral_acceleration_mps2 \(0\.5\), not both"),
+        ({"name": "x", "base": {"contact": {"wheel_profile": "missing.txt"}}},
+         r"contact\.wheel_profile: 'missing.txt' is neither a named profile \(baseline, case_a\) nor an existing profile file"),
+        ({"name": "x", "base": {"vehicle": 5}}, r"base\.vehicle: must be a mapping"),
+        ({"name": "x y"}, r"name: 'x y' is not a valid scenario name"),
+        ({"base": {}}, r"name: None is not a valid scenario name; it is required"),
+        ([1, 2], r"a scenario must be a mapping"),
+    ],
+)
+def test_errors_name_key_value_and_allowed(raw, match):
+    with pytest.raises(ScenarioError, match=match):
+        load(raw)
+
+
+def test_file_errors(tmp_path):
+    with pytest.raises(ScenarioError, match=r"nope\.yaml: no such scenario file"):
+        load_scenario(tmp_path / "nope.yaml")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: x\nbase: {track: [1,\n")
+    with pytest.raises(ScenarioError, match=r"bad\.yaml: line \d+, column \d+: not valid YAML"):
+        load_scenario(bad)
+
+
+def test_all_errors_of_a_section_are_reported():
+    with pytest.raises(ScenarioError) as info:
+        load({"name": "x", "base": {"vehicle": {"flexibility": "E", "wheelset": "x"}}})
+    assert len(str(info.value).splitlines()) == 2
+
+
+def test_overrides_are_validated_like_the_file():
+    path = SCENARIOS / "r60.yaml"
+    with pytest.raises(ScenarioError, match=r"--set vehicle\.flexibility=E: vehicle\.flexibility: 'E' is not allowed"):
+        load_scenario(path, ["vehicle.flexibility=E"])
+    with pytest.raises(ScenarioError, match=r"--set vehicle\.flexibilty=A: unknown key .*did you mean 'vehicle\.flexibility'"):
+        load_scenario(path, ["vehicle.flexibilty=A"])
+    with pytest.raises(ScenarioError, match=r"--set novalue: expected KEY=VALUE"):
+        load_scenario(path, ["novalue"])
+
+
+def test_override_sets_a_base_key():
+    path = SCENARIOS / "r60.yaml"
+    (plain,) = load_scenario(path).cases()
+    (stiff,) = load_scenario(path, ["vehicle.axle_stiffness_factor=1.5"]).cases()
+    assert stiff.to_dict()["vehicle"]["axle_stiffness_factor"] == 1.5
+    assert stiff.case_id != plain.case_id
+    straight = load_scenario(path, ["track.curve_radius_m=null", "operation.lateral_acceleration_mps2=null",
+                                    "base.operation.speed_kmh=18"])
+    assert straight.cases()[0].speed_mps == pytest.approx(5.0)

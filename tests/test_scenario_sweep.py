@@ -1,0 +1,95 @@
+"""Sweep expansion, overrides of swept keys, case ids (issue 2, DESIGN.md §6)."""
+
+from pathlib import Path
+
+import pytest
+
+from tramwear_cli.scenario import ScenarioError, load_scenario, scenario_from_dict
+
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+
+
+def load(raw, overrides=()):
+    return scenario_from_dict(raw, source="f.yaml", overrides=overrides)
+
+
+def test_cartesian_product_first_key_slowest():
+    s = load({"name": "x", "sweep": {"vehicle.flexibility": ["A", "D"], "contact.friction": ["I", "II", "III"]}})
+    params = [c.parameters for c in s.cases()]
+    assert len(params) == 6
+    assert params[0] == {"vehicle.flexibility": "A", "contact.friction": "I"}
+    assert params[2] == {"vehicle.flexibility": "A", "contact.friction": "III"}
+    assert params[3] == {"vehicle.flexibility": "D", "contact.friction": "I"}
+    for case, p in zip(s.cases(), params):
+        d = case.to_dict()
+        assert d["vehicle"]["flexibility"] == p["vehicle.flexibility"]
+        assert d["contact"]["friction"] == p["contact.friction"]
+    assert len({c.case_id for c in s.cases()}) == 6
+
+
+def test_flexibility_scenario_has_the_four_configurations():
+    s = load_scenario(SCENARIOS / "flexibility.yaml")
+    assert [c.parameters["vehicle.flexibility"] for c in s.cases()] == ["A", "B", "C", "D"]
+
+
+def test_case_id_is_stable_and_shared_across_scenarios():
+    # The same physics gives the same id: flexibility D equals the r60 baseline, so a
+    # changed scenario gets new ids only for the cases that changed.
+    (r60,) = load_scenario(SCENARIOS / "r60.yaml").cases()
+    flex_d = load_scenario(SCENARIOS / "flexibility.yaml").cases()[3]
+    assert r60.case_id == flex_d.case_id
+    assert len(r60.case_id) == 12
+    assert load_scenario(SCENARIOS / "r60.yaml").cases()[0].case_id == r60.case_id
+
+
+def test_case_id_ignores_the_unit_selection_but_not_the_physics():
+    a = load({"name": "x", "base": {"excitation": {"orders": "1-5", "wheels": ["front_outer"]}}}).cases()[0]
+    b = load({"name": "x", "base": {"excitation": {"orders": "1-45"}}}).cases()[0]
+    c = load({"name": "x", "base": {"excitation": {"amplitude_m": 2e-6}}}).cases()[0]
+    assert a.case_id == b.case_id
+    assert c.case_id != b.case_id
+
+
+def test_override_pins_a_swept_key():
+    s = load_scenario(SCENARIOS / "flexibility.yaml", ["vehicle.flexibility=B"])
+    assert s.sweep == {}
+    (case,) = s.cases()
+    assert case.to_dict()["vehicle"]["flexibility"] == "B"
+    assert case.parameters == {}
+    assert s.overrides == ("vehicle.flexibility=B",)
+
+
+def test_resolved_scenario_round_trips(tmp_path):
+    s = load_scenario(SCENARIOS / "flexibility.yaml", ["vehicle.axle_stiffness_factor=2"])
+    path = tmp_path / "scenario.yaml"
+    path.write_text(s.to_yaml())
+    again = load_scenario(path)
+    assert again.hash == s.hash
+    assert [c.case_id for c in again.cases()] == [c.case_id for c in s.cases()]
+    assert again.hash != load_scenario(SCENARIOS / "flexibility.yaml").hash
+
+
+@pytest.mark.parametrize(
+    "sweep, match",
+    [
+        ({"excitation.orders": ["1-3", "4-6"]}, r"sweep\.excitation\.orders: excitation\.orders cannot be swept"),
+        ({"excitation.wheels": [["front_outer"]]}, r"sweep\.excitation\.wheels: excitation\.wheels cannot be swept"),
+        ({"vehicle.flexibilit": ["A"]}, r"sweep\.vehicle\.flexibilit: unknown key .*did you mean 'vehicle\.flexibility'"),
+        ({"vehicle.flexibility": "A"}, r"sweep\.vehicle\.flexibility: must be a non-empty list"),
+        ({"vehicle.flexibility": []}, r"sweep\.vehicle\.flexibility: must be a non-empty list"),
+        ({"vehicle.flexibility": ["A", "A"]}, r"sweep\.vehicle\.flexibility: values repeat"),
+        ({"vehicle.flexibility": ["A", "E"]}, r"sweep\.vehicle\.flexibility\[1\]: 'E' is not allowed; allowed: A, B, C, D"),
+        ({"solver.fastsim_grid": [[10, 10], [10, 1]]}, r"sweep\.solver\.fastsim_grid\[1\]\[1\]: .*greater than or equal to 2"),
+        ({"track.curve_radius_m": [60, None]},
+         r"case track\.curve_radius_m=null: operation\.speed_kmh: straight track .* needs operation\.speed_kmh"),
+    ],
+)
+def test_sweep_errors(sweep, match):
+    with pytest.raises(ScenarioError, match=match):
+        load({"name": "x", "sweep": sweep})
+
+
+def test_identical_cases_are_rejected():
+    # 60 and 60.0 are the same radius: two sweep entries, one case.
+    with pytest.raises(ScenarioError, match="identical after resolution"):
+        load({"name": "x", "sweep": {"track.curve_radius_m": [60, 60.0]}})

@@ -1,0 +1,145 @@
+"""Typed schema of a scenario case, with every default in one place.
+
+A case is the ``base`` section of a scenario with one value of each swept key filled in.
+Every key is optional; the defaults are the generic tram of reference/tram-data.md §12 and
+the baseline of DESIGN.md §3. The solver defaults are provisional (to be tuned by the
+simulation layer) and live only in ``SolverModel``.
+
+Mm and km/h appear here because this is the file format (the edge); the resolved case
+carries ``operation.speed_mps`` in SI.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Optional
+
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field
+
+from tramwear_cli.scenario.orders import parse_orders
+from tramwear_cli.scenario.values import FLEXIBILITIES, FRICTION_VARIANTS, WHEEL_NAMES, WHEELSETS
+
+
+def _one_of(allowed: tuple[str, ...]):
+    def check(value: str) -> str:
+        if value not in allowed:
+            raise ValueError(f"{value!r} is not allowed; allowed: {', '.join(allowed)}")
+        return value
+
+    return check
+
+
+def _no_bool(value: object) -> object:
+    if isinstance(value, bool):  # YAML yes/no/true would otherwise pass as 1.0/0.0
+        raise ValueError(f"{value!r} is not a number")
+    return value
+
+
+Number = Annotated[float, BeforeValidator(_no_bool)]
+Integer = Annotated[int, BeforeValidator(_no_bool)]
+
+
+def _orders(value: object) -> list[int]:
+    return parse_orders(value)
+
+
+def _wheels(value: object) -> list[str]:
+    names = [part.strip() for part in value.split(",")] if isinstance(value, str) else value
+    if not isinstance(names, (list, tuple)) or not names:
+        raise ValueError(f"{value!r} is not a list of wheels; allowed: {', '.join(WHEEL_NAMES)}")
+    for name in names:
+        if name not in WHEEL_NAMES:
+            raise ValueError(f"wheel {name!r} is not allowed; allowed: {', '.join(WHEEL_NAMES)}")
+    return [name for name in WHEEL_NAMES if name in names]  # canonical order, no duplicates
+
+
+Choice = lambda allowed: Annotated[str, AfterValidator(_one_of(allowed))]  # noqa: E731
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class TrackModel(_Section):
+    """Ideal rigid track: constant-radius curve bending left, or straight (DESIGN.md §3)."""
+
+    curve_radius_m: Optional[Number] = Field(60.0, gt=0.0, le=1.0e5)
+    """Curve radius (m); ``null`` = straight track."""
+    cant_mm: Number = Field(0.0, ge=0.0, le=200.0)
+    """Cant: height of the outer rail above the inner (mm)."""
+
+
+class OperationModel(_Section):
+    """Constant speed: from the lateral acceleration in the curve or given directly."""
+
+    lateral_acceleration_mps2: Optional[Number] = Field(None, gt=0.0, le=3.0)
+    """Uncompensated lateral acceleration (m/s²) setting v = sqrt(a R); default 0.65
+    (``tramwear_cli.track.speed.DEFAULT_LATERAL_ACCELERATION_MPS2``) when no speed is given."""
+    speed_kmh: Optional[Number] = Field(None, gt=0.0, le=120.0)
+    """Speed (km/h); required on straight track; excludes ``lateral_acceleration_mps2``."""
+
+
+class VehicleModel(_Section):
+    flexibility: Choice(FLEXIBILITIES) = "D"
+    """Configuration A–D (DESIGN.md §3); D = flexible axle bridge + resilient wheels."""
+    axle_stiffness_factor: Number = Field(1.0, gt=0.0, le=100.0)
+    """c_eff: scales bending and lateral stiffness of the axle bridge (frequencies ∝ √c_eff)."""
+    wheelset: Choice(WHEELSETS) = "irw"
+
+
+class ContactModel(_Section):
+    friction: Choice(FRICTION_VARIANTS) = "I"
+    """Friction variant I–IV (DESIGN.md §4 table)."""
+    wheel_profile: str = "baseline"
+    """``baseline``, ``case_a`` or a profile file path (checked by the loader)."""
+    rail_profile: str = "ri60n"
+    """``ri60n`` or a profile file path (checked by the loader)."""
+
+
+class ExcitationModel(_Section):
+    orders: Annotated[list[int], BeforeValidator(_orders)] = Field(default_factory=lambda: list(range(1, 46)))
+    """OOR orders θ: ranges ``1-45``, lists or both ``[1-10, 20, 30-45]`` (DESIGN.md §2)."""
+    amplitude_m: Number = Field(1.0e-6, gt=0.0, le=1.0e-3)
+    """A0 of the initial radius deviation A0 cos(θβ) (m); small so that the response is linear."""
+    wheels: Annotated[list[str], BeforeValidator(_wheels)] = Field(
+        default_factory=lambda: ["front_outer", "front_inner"]
+    )
+    """Excited wheels; each gets its own OOR run per order."""
+
+
+class SolverModel(_Section):
+    """Numerical settings (provisional defaults, to be tuned by the simulation layer)."""
+
+    time_step_s: Number = Field(2.0e-5, gt=0.0, le=1.0e-3)
+    """Integrator time step (s)."""
+    fastsim_grid: tuple[Annotated[Integer, Field(ge=2, le=100)], Annotated[Integer, Field(ge=2, le=100)]] = (10, 10)
+    """FASTSIM elements [nx along the rolling direction, ny across]."""
+    settle_s: Number = Field(1.5, ge=0.0, le=60.0)
+    """Time to settle the curving state without OOR (s)."""
+    transient_s: Number = Field(0.3, ge=0.0, le=60.0)
+    """Time after switching the OOR on before wear is recorded (s)."""
+    revolutions: Integer = Field(3, ge=1, le=100)
+    """Wheel revolutions over which the wear is accumulated and averaged."""
+    circumferential_bins: Integer = Field(720, ge=8, le=100_000)
+    """Bins of the circumferential wear grid β_k = 2πk/n_bins."""
+
+
+class CaseModel(_Section):
+    """One fully specified case (the ``base`` section of a scenario)."""
+
+    track: TrackModel = TrackModel()
+    operation: OperationModel = OperationModel()
+    vehicle: VehicleModel = VehicleModel()
+    contact: ContactModel = ContactModel()
+    excitation: ExcitationModel = ExcitationModel()
+    solver: SolverModel = SolverModel()
+
+
+SECTIONS: dict[str, type[_Section]] = {
+    name: info.annotation for name, info in CaseModel.model_fields.items()  # type: ignore[misc]
+}
+"""Section name -> model; the leaf keys of a case are ``section.field``."""
+
+LEAF_KEYS: tuple[str, ...] = tuple(f"{s}.{f}" for s, model in SECTIONS.items() for f in model.model_fields)
+"""Every dotted key a sweep or an override may name."""
+
+TOP_LEVEL_KEYS: tuple[str, ...] = ("name", "description", "base", "sweep")
