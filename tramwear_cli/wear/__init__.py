@@ -1,0 +1,42 @@
+"""KTH wear model (DESIGN.md §5): Jendel's wear map, local Archard wear on the FASTSIM
+grid, patch aggregation and circumferential accumulation. See docs/wear_and_etc.md."""
+
+from tramwear_cli.wear.circumferential import (
+    DEFAULT_N_BINS,
+    CircumferentialWear,
+    accumulate_arc_kernel,
+    bin_centres_rad,
+)
+from tramwear_cli.wear.kth import (
+    DEFAULT_HARDNESS_PA,
+    DEFAULT_WEAR_MAP,
+    DEFAULT_WEAR_PARAMS,
+    DEFAULT_WHEEL_HARDNESS_HB,
+    PatchWear,
+    WearMap,
+    patch_wear,
+    patch_wear_kernel,
+    patch_wear_params_kernel,
+    wear_coefficient,
+    wear_coefficient_kernel,
+    wear_coefficient_params_kernel,
+)
+
+__all__ = [
+    "DEFAULT_HARDNESS_PA",
+    "DEFAULT_N_BINS",
+    "DEFAULT_WEAR_MAP",
+    "DEFAULT_WEAR_PARAMS",
+    "DEFAULT_WHEEL_HARDNESS_HB",
+    "CircumferentialWear",
+    "PatchWear",
+    "WearMap",
+    "accumulate_arc_kernel",
+    "bin_centres_rad",
+    "patch_wear",
+    "patch_wear_kernel",
+    "patch_wear_params_kernel",
+    "wear_coefficient",
+    "wear_coefficient_kernel",
+    "wear_coefficient_params_kernel",
+]
