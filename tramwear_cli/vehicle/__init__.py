@@ -1,0 +1,28 @@
+"""The tram module's mechanical model: parameters, axle-bridge FE model and component modes,
+assembly of M, C, K and the constant loads, and the vehicle-on-track modes.
+
+    from tramwear_cli.vehicle import TramParameters, build_vehicle_model, WHEELS
+    model = build_vehicle_model(TramParameters(), flexibility="D", wheelset="irw",
+                                axle_stiffness_factor=1.0, speed_mps=6.245, curve_radius_m=60.0)
+
+See docs/vehicle_model.md for the model and its parameter table.
+"""
+
+from tramwear_cli.vehicle.axle_bridge import BridgeMode, axle_bridge_modes, bridge_fe_frequencies
+from tramwear_cli.vehicle.case import cant_mm_to_rad, model_from_case
+from tramwear_cli.vehicle.model import WHEELS, VehicleModel, build_vehicle_model
+from tramwear_cli.vehicle.modes import (
+    ContactStiffness,
+    Mode,
+    contact_stiffness_matrix,
+    default_contact_stiffness,
+    hertz_contact,
+    vehicle_modes,
+)
+from tramwear_cli.vehicle.parameters import DEFAULT_PARAMETERS, TramParameters
+
+__all__ = [
+    "BridgeMode", "ContactStiffness", "DEFAULT_PARAMETERS", "Mode", "TramParameters", "VehicleModel", "WHEELS",
+    "axle_bridge_modes", "bridge_fe_frequencies", "build_vehicle_model", "cant_mm_to_rad",
+    "contact_stiffness_matrix", "default_contact_stiffness", "hertz_contact", "model_from_case", "vehicle_modes",
+]

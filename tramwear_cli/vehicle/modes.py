@@ -1,0 +1,189 @@
+"""Natural frequencies of the tram module on the track, with a linearised wheel–rail contact.
+
+The contact at each wheel is replaced by springs at the contact point (rim centre − r0 e_z):
+- vertical: the Hertz stiffness k_n = dN/dδ = 3N/(2δ) at the static wheel load (N = C_H δ^{3/2},
+  physics.md §1.3), curvatures A = 1/(2 r0) (rolling direction, straight rail) and
+  B = 1/(2·0.300 m) (conical tread on the 300 mm rail crown, tram-data.md T18);
+- lateral: the no-slip tangential stiffness of the patch, k_t = 4 G c/(2 − ν) with c = √(ab)
+  (Mindlin 1949 for a circular contact between two identical elastic bodies, Johnson 1985,
+  *Contact Mechanics*, §7.2; used here for the nearly circular tread contact). This is the
+  high-frequency limit of rolling contact; at low frequency the creep forces act as dampers
+  (c_y = G a b C22 / V), so the lateral wheel-on-rail modes are upper bounds;
+- no longitudinal spring: the wheels roll and spin freely (IRW), so the spin coordinates stay
+  rigid-body modes (reported as such and not listed).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+import scipy.optimize
+import scipy.special
+
+from tramwear_cli.vehicle.model import VehicleModel
+from tramwear_cli.vehicle.parameters import STEEL_SHEAR_MODULUS_PA
+
+RAIL_CROWN_RADIUS_M = 0.300
+"""Transverse radius of the rail head crown used for the linearised contact (tram-data.md T18)."""
+STEEL_YOUNG_MODULUS_PA = 210.0e9
+STEEL_POISSON = 0.30
+
+
+def hertz_contact(A: float, B: float, normal_force: float, young: float = STEEL_YOUNG_MODULUS_PA,
+                  poisson: float = STEEL_POISSON) -> tuple[float, float, float]:
+    """Hertz contact of two equal steel bodies: returns (approach δ (m), a (m, along the
+    direction of A), b (m, along B)) for the half relative curvatures A, B (1/m) and the normal
+    force N (N). physics.md §1.2–1.3 after CONTACT's ``hzcalc3d`` (Vollebregt): the semi-axis
+    ratio g from A_min/A_max = g²(K − E)/(E − g²K), c = [3Nρ E/(4π E* √g)]^{1/3},
+    δ = 2(c√g)² K/(ρ E), ρ = 2/(A + B), E* = E_young/(2(1 − ν²))."""
+    e_star = young / (2.0 * (1.0 - poisson**2))
+    ratio = min(A, B) / max(A, B)
+
+    def curv_ratio(g: float) -> float:
+        m = 1.0 - g * g
+        K, E = scipy.special.ellipk(m), scipy.special.ellipe(m)
+        return g * g * (K - E) / (E - g * g * K)
+
+    if ratio > 1.0 - 1e-9:
+        g = 1.0
+    else:
+        g = scipy.optimize.brentq(lambda x: curv_ratio(x) - ratio, 1e-4, 1.0 - 1e-7, xtol=1e-14)
+    m = 1.0 - g * g
+    K, E = scipy.special.ellipk(m), scipy.special.ellipe(m)
+    if g == 1.0:
+        K = E = math.pi / 2.0
+    rho = 2.0 / (A + B)
+    c = (3.0 * normal_force * rho * E / (4.0 * math.pi * e_star * math.sqrt(g))) ** (1.0 / 3.0)
+    major, minor = c / math.sqrt(g), c * math.sqrt(g)
+    delta = 2.0 * minor**2 * K / (rho * E)
+    a, b = (major, minor) if A <= B else (minor, major)  # major axis along the smaller curvature
+    return delta, a, b
+
+
+@dataclass(frozen=True)
+class ContactStiffness:
+    """Linearised contact springs per wheel (N/m) and the Hertz data they come from."""
+
+    vertical: float
+    lateral: float
+    normal_force: float
+    approach: float
+    a: float
+    b: float
+
+
+def default_contact_stiffness(model: VehicleModel) -> ContactStiffness:
+    """Vertical Hertz and lateral tangential stiffness at the static wheel load (module doc)."""
+    A = 1.0 / (2.0 * model.r0)
+    B = 1.0 / (2.0 * RAIL_CROWN_RADIUS_M)
+    N = model.wheel_static_load
+    delta, a, b = hertz_contact(A, B, N)
+    k_n = 1.5 * N / delta
+    k_t = 4.0 * STEEL_SHEAR_MODULUS_PA * math.sqrt(a * b) / (2.0 - STEEL_POISSON)
+    return ContactStiffness(k_n, k_t, N, delta, a, b)
+
+
+def contact_stiffness_matrix(model: VehicleModel, vertical: float, lateral: float = 0.0) -> np.ndarray:
+    """(n, n) stiffness of linear springs between each rim's contact point (r0 below its centre)
+    and the rigid rail: ``vertical`` (N/m) on uz, ``lateral`` (N/m) on uy + r0·rx."""
+    n = model.n_dof
+    K = np.zeros((n, n))
+    for w in range(4):
+        R = model.rim_map[w]
+        uz = R[2]
+        uy = R[1] + model.r0 * R[3]
+        K += vertical * np.outer(uz, uz) + lateral * np.outer(uy, uy)
+    return K
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One natural mode: ``frequency_hz`` = |λ|/2π (undamped natural frequency of the damped
+    mode), ``damping_ratio`` = −Re λ/|λ|, ``label`` naming the coordinate and body with the
+    largest kinetic-energy share and the element group with the largest strain-energy share."""
+
+    frequency_hz: float
+    damping_ratio: float
+    label: str
+    body: str
+    body_share: float
+    coordinate: str
+    coordinate_share: float
+    spring: str
+    spring_share: float
+
+    def to_dict(self) -> dict:
+        return {"frequency_hz": self.frequency_hz, "label": self.label, "damping_ratio": self.damping_ratio,
+                "body": self.body, "coordinate": self.coordinate, "spring": self.spring}
+
+
+def _describe(model: VehicleModel, v: np.ndarray, K_parts: dict[str, np.ndarray]) -> tuple:
+    """Energy shares of a (complex) mode shape v: bodies' and coordinates' kinetic energy,
+    element groups' strain energy."""
+    Mv = model.M @ v
+    coord = np.real(np.conj(v) * Mv)
+    total = max(coord.sum(), 1e-300)
+    body_e = {}
+    for name, (T, Mb) in model.body_maps.items():
+        u = T @ v
+        body_e[name] = float(np.real(np.conj(u) @ (Mb @ u))) / total
+    body = max(body_e, key=body_e.get)
+    i = int(np.argmax(coord))
+    strain = {g: float(np.real(np.conj(v) @ (Kg @ v))) for g, Kg in K_parts.items()}
+    s_tot = max(sum(strain.values()), 1e-300)
+    spring = max(strain, key=strain.get)
+    return body, body_e[body], model.dof_labels[i], coord[i] / total, spring, strain[spring] / s_tot
+
+
+def vehicle_modes(model: VehicleModel, contact_stiffness: ContactStiffness | None = None, *,
+                  with_contact: bool = True, damped: bool = True, min_frequency_hz: float = 0.05) -> list[Mode]:
+    """Modes of the vehicle on the track (linearised contact, module docstring; pass
+    ``with_contact=False`` for the free vehicle), sorted by frequency. ``damped=True`` solves
+    the state-space problem with C (suspension damping and gyroscopic coupling); ``False`` the
+    undamped symmetric problem K φ = ω² M φ. Rigid-body modes (< ``min_frequency_hz``) are
+    left out."""
+    K_parts = dict(model.stiffness_parts)
+    if with_contact:
+        cs = contact_stiffness or default_contact_stiffness(model)
+        K_parts["contact"] = contact_stiffness_matrix(model, cs.vertical, cs.lateral)
+    K = sum(K_parts.values())
+    n = model.n_dof
+    modes = []
+    if damped:
+        Minv = np.linalg.inv(model.M)
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ model.C]])
+        lam, vecs = scipy.linalg.eig(A)
+        for j in np.argsort(np.abs(lam)):
+            mag = abs(lam[j])
+            if mag < 2 * math.pi * min_frequency_hz or lam[j].imag < -1e-9 * mag:
+                continue  # rigid, or the conjugate twin of a listed mode
+            v = vecs[:n, j]
+            info = _describe(model, v, K_parts)
+            modes.append(_make_mode(mag / (2 * math.pi), -lam[j].real / mag, info))
+    else:
+        w2, vecs = scipy.linalg.eigh(K, model.M)
+        for j in range(n):
+            f = math.sqrt(max(w2[j], 0.0)) / (2 * math.pi)
+            if f < min_frequency_hz:
+                continue
+            modes.append(_make_mode(f, 0.0, _describe(model, vecs[:, j].astype(complex), K_parts)))
+    return modes
+
+
+def _make_mode(f: float, zeta: float, info: tuple) -> Mode:
+    body, bs, coord, cs, spring, ss = info
+    label = f"{coord} ({body} {100 * bs:.0f}% kinetic, {spring} {100 * ss:.0f}% strain)"
+    return Mode(float(f), float(zeta), label, body, bs, coord, cs, spring, ss)
+
+
+def rigid_body_count(model: VehicleModel, with_contact: bool = False, tol_hz: float = 1e-3) -> int:
+    """Number of zero-frequency modes of the undamped problem (free vehicle by default)."""
+    K = model.K.copy()
+    if with_contact:
+        cs = default_contact_stiffness(model)
+        K = K + contact_stiffness_matrix(model, cs.vertical, cs.lateral)
+    w2 = scipy.linalg.eigh(K, model.M, eigvals_only=True)
+    return int(np.sum(np.sqrt(np.abs(w2)) / (2 * math.pi) < tol_hz))
