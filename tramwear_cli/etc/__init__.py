@@ -1,0 +1,45 @@
+"""Evolution tendency curves (DESIGN.md §2 steps 4-5): Fourier coefficient and phase of
+the circumferential wear relative to the initial OOR, E = −Re(Ŵ/Â), normalisation, peak
+finding and paper-style plots. See docs/wear_and_etc.md."""
+
+from tramwear_cli.etc.normalize import NORMALIZATIONS, normalize_curve, normalize_curves, normalize_frame
+from tramwear_cli.etc.peaks import EtcFeature, EtcFeatures, features_table, find_features
+from tramwear_cli.etc.plot import plot_etc, save_figure, varying_parameters
+from tramwear_cli.etc.tendency import (
+    DEFAULT_OOR_AMPLITUDE_M,
+    EvolutionTendency,
+    bin_average_attenuation,
+    evolution_tendency,
+    fourier_coefficient,
+    frequency_hz_to_order,
+    harmonic_deviation,
+    order_to_frequency_hz,
+    order_to_wavelength_m,
+    tendency_from_coefficients,
+    wavelength_m_to_frequency_hz,
+)
+
+__all__ = [
+    "DEFAULT_OOR_AMPLITUDE_M",
+    "NORMALIZATIONS",
+    "EtcFeature",
+    "EtcFeatures",
+    "EvolutionTendency",
+    "bin_average_attenuation",
+    "evolution_tendency",
+    "features_table",
+    "find_features",
+    "fourier_coefficient",
+    "frequency_hz_to_order",
+    "harmonic_deviation",
+    "normalize_curve",
+    "normalize_curves",
+    "normalize_frame",
+    "order_to_frequency_hz",
+    "order_to_wavelength_m",
+    "plot_etc",
+    "save_figure",
+    "tendency_from_coefficients",
+    "varying_parameters",
+    "wavelength_m_to_frequency_hz",
+]
