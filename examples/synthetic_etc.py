@@ -128,7 +128,7 @@ def main(out_dir: str = "results/synthetic_etc") -> None:
     for path in save_figure(fig, out / "etc_synthetic"):
         print("wrote", path)
     peaks = features_table(table, value="etc_normalized", threshold=0.05)
-    print(peaks[peaks["kind"] == "positive_peak"].to_string(index=False))
+    print(peaks[peaks["kind"] == "positive"].to_string(index=False))
 
 
 if __name__ == "__main__":

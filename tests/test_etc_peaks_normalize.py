@@ -4,7 +4,15 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from tramwear_cli.etc import features_table, find_features, normalize_curve, normalize_curves, normalize_frame
+from tramwear_cli.etc import (
+    features_table,
+    find_etc_peaks,
+    find_features,
+    normalize_curve,
+    normalize_curves,
+    normalize_etc,
+    normalize_frame,
+)
 
 ORDERS = np.arange(1, 46)
 F_PER_ORDER = 3.1  # Hz per order, v/(2πr)
@@ -82,7 +90,19 @@ def test_features_table_per_curve():
         rows.append(pd.DataFrame({"scenario": "s", "case_id": case, "wheel": "front_outer", "order": ORDERS,
                                   "frequency_hz": F_PER_ORDER * ORDERS, "evolution_tendency": e}))
     table = features_table(pd.concat(rows), include_edges=False)
-    pos = table[table["kind"] == "positive_peak"]
+    pos = table[table["kind"] == "positive"]
     assert list(pos[pos["case_id"] == "c1"]["order"]) == [5.0, 25.0]
     assert list(pos[pos["case_id"] == "c2"]["order"]) == [8.0, 28.0]
-    assert set(table.columns) >= {"scenario", "case_id", "wheel", "kind", "order", "frequency_hz", "value", "at_edge"}
+    assert list(table.columns) == ["scenario", "case_id", "wheel", "kind", "order", "frequency_hz",
+                                   "evolution_tendency", "at_edge"]
+
+
+def test_find_etc_peaks_table_and_normalize_etc_positional_keys():
+    e = np.sin(2 * np.pi * (ORDERS - 0.3) / 20)
+    peaks = find_etc_peaks(ORDERS, F_PER_ORDER * ORDERS, e)
+    assert list(peaks.columns) == ["kind", "order", "frequency_hz", "evolution_tendency", "at_edge"]
+    assert list(peaks[peaks["kind"] == "positive"]["order"]) == [5.0, 25.0, 45.0]
+    assert list(peaks["order"]) == sorted(peaks["order"])
+    frame = pd.DataFrame({"case_id": ["a", "a", "b"], "wheel": ["front_outer"] * 3,
+                          "evolution_tendency": [2.0, -1.0, 0.5]})
+    np.testing.assert_allclose(normalize_etc(frame, "curve", ["case_id", "wheel"]), [1.0, -0.5, 1.0])

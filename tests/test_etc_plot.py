@@ -102,3 +102,19 @@ def test_save_png_pdf_svg(tmp_path):
     assert save_figure(fig, tmp_path / "one.svg") == [tmp_path / "one.svg"]
     with pytest.raises(ValueError, match="png, pdf or svg"):
         save_figure(fig, tmp_path / "x", formats=["jpg"])
+
+
+def test_value_column_is_plotted_as_it_is():
+    table = etc_table()
+    table["etc_normalized"] = 0.5 * np.sign(table["evolution_tendency"])
+    fig = plot_etc(table, curve_by="contact.mu0", value="etc_normalized")
+    ys = np.concatenate([ln.get_ydata() for ax in fig.axes for ln in curve_lines(ax)])
+    assert set(np.unique(ys)) <= {-0.5, 0.0, 0.5}
+    fig = plot_etc(table, curve_by=["contact.mu0", "track.radius_m"], value="evolution_tendency")
+    main = [ax for ax in fig.axes if ax.get_title(loc="left")][0]
+    assert "per revolution" in main.get_ylabel()
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert labels[0] == "contact.mu0 = 0.13, track.radius_m = 60"
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)  # what the study layer does with the returned figure: must not fail

@@ -14,7 +14,7 @@ TWO_PI = 2 * math.pi
 
 @pytest.fixture(params=["jit", "python"])
 def accumulate(request):
-    return accumulate_arc_kernel if request.param == "jit" else accumulate_arc_kernel.py_func
+    return accumulate_arc_kernel if request.param == "jit" else getattr(accumulate_arc_kernel, "py_func", accumulate_arc_kernel)
 
 
 def test_default_grid_resolves_order_45():

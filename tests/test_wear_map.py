@@ -22,7 +22,7 @@ RANGES = {"k1": (300e-4, 400e-4), "k2": (1e-4, 10e-4), "k3": (30e-4, 40e-4), "k4
 @pytest.fixture(params=["jit", "python"])
 def kernel(request):
     """The contract kernel compiled and as plain Python (coverage with JIT off)."""
-    return wear_coefficient_kernel if request.param == "jit" else wear_coefficient_kernel.py_func
+    return wear_coefficient_kernel if request.param == "jit" else getattr(wear_coefficient_kernel, "py_func", wear_coefficient_kernel)
 
 
 def test_adopted_values_lie_in_the_cited_ranges_and_bounds_match():

@@ -50,7 +50,7 @@ def fastsim_like_patch(a=6e-3, b=4e-3, normal_force=46e3, nx=25, ny=20, mu=0.3, 
 
 @pytest.fixture(params=["jit", "python"])
 def params_kernel(request):
-    return patch_wear_params_kernel if request.param == "jit" else patch_wear_params_kernel.py_func
+    return patch_wear_params_kernel if request.param == "jit" else getattr(patch_wear_params_kernel, "py_func", patch_wear_params_kernel)
 
 
 def test_constant_coefficient_reproduces_archards_global_law(params_kernel):

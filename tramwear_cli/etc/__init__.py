@@ -2,8 +2,14 @@
 the circumferential wear relative to the initial OOR, E = −Re(Ŵ/Â), normalisation, peak
 finding and paper-style plots. See docs/wear_and_etc.md."""
 
-from tramwear_cli.etc.normalize import NORMALIZATIONS, normalize_curve, normalize_curves, normalize_frame
-from tramwear_cli.etc.peaks import EtcFeature, EtcFeatures, features_table, find_features
+from tramwear_cli.etc.normalize import (
+    NORMALIZATIONS,
+    normalize_curve,
+    normalize_curves,
+    normalize_etc,
+    normalize_frame,
+)
+from tramwear_cli.etc.peaks import EtcFeature, EtcFeatures, features_table, find_etc_peaks, find_features
 from tramwear_cli.etc.plot import plot_etc, save_figure, varying_parameters
 from tramwear_cli.etc.tendency import (
     DEFAULT_OOR_AMPLITUDE_M,
@@ -28,12 +34,14 @@ __all__ = [
     "bin_average_attenuation",
     "evolution_tendency",
     "features_table",
+    "find_etc_peaks",
     "find_features",
     "fourier_coefficient",
     "frequency_hz_to_order",
     "harmonic_deviation",
     "normalize_curve",
     "normalize_curves",
+    "normalize_etc",
     "normalize_frame",
     "order_to_frequency_hz",
     "order_to_wavelength_m",

@@ -73,3 +73,10 @@ def normalize_frame(frame: pd.DataFrame, mode: str = "curve", *, value: str = "e
     scale = col.abs().groupby([frame[k] for k in keys], dropna=False).transform("max")
     scale = scale.where(scale > 0.0, 1.0)
     return col / scale
+
+
+def normalize_etc(frame: pd.DataFrame, mode: str = "curve", curve_keys: Sequence[str] = CURVE_KEYS, *,
+                  value: str = "evolution_tendency", joint_keys: Sequence[str] | None = None) -> pd.Series:
+    """:func:`normalize_frame` with the curve keys as third positional argument (the
+    form the study aggregation calls)."""
+    return normalize_frame(frame, mode, value=value, curve_keys=curve_keys, joint_keys=joint_keys)

@@ -14,7 +14,7 @@ from tramwear_cli.etc.normalize import CURVE_KEYS
 
 class EtcFeature(NamedTuple):
     kind: str
-    """``positive_peak``, ``negative_peak`` or ``zero_crossing``."""
+    """``positive`` (peak), ``negative`` (peak) or ``zero_crossing``."""
     order: float
     """OOR order (a sampled order for peaks; linearly interpolated for zero crossings)."""
     frequency_hz: float
@@ -67,9 +67,9 @@ def find_features(order, frequency_hz, e, *, threshold: float = 0.0,
         is_max = (left is None or y[i] > left) and (right is None or y[i] >= right)
         is_min = (left is None or y[i] < left) and (right is None or y[i] <= right)
         if is_max and y[i] > threshold:
-            pos.append(EtcFeature("positive_peak", float(o[i]), float(f[i]), float(y[i]), edge))
+            pos.append(EtcFeature("positive", float(o[i]), float(f[i]), float(y[i]), edge))
         elif is_min and y[i] < -threshold:
-            neg.append(EtcFeature("negative_peak", float(o[i]), float(f[i]), float(y[i]), edge))
+            neg.append(EtcFeature("negative", float(o[i]), float(f[i]), float(y[i]), edge))
     for i in range(n - 1):
         if y[i] * y[i + 1] < 0.0:
             t = y[i] / (y[i] - y[i + 1])
@@ -80,12 +80,34 @@ def find_features(order, frequency_hz, e, *, threshold: float = 0.0,
     return EtcFeatures(pos, neg, zeros)
 
 
+def _feature_rows(feats: EtcFeatures, value_name: str) -> list[dict]:
+    rows = []
+    for feat in feats.all():
+        row = feat._asdict()
+        row[value_name] = row.pop("value")
+        rows.append(row)
+    return rows
+
+
+def _feature_columns(value_name: str) -> list[str]:
+    return ["kind", "order", "frequency_hz", value_name, "at_edge"]
+
+
+def find_etc_peaks(order, frequency_hz, e, *, threshold: float = 0.0, include_edges: bool = True,
+                   value_name: str = "evolution_tendency") -> pd.DataFrame:
+    """:func:`find_features` as a table: one row per feature, sorted by order, with the
+    columns ``kind`` (``positive``, ``negative``, ``zero_crossing``), ``order``,
+    ``frequency_hz``, ``value_name`` (E at the feature) and ``at_edge``."""
+    feats = find_features(order, frequency_hz, e, threshold=threshold, include_edges=include_edges)
+    return pd.DataFrame(_feature_rows(feats, value_name), columns=_feature_columns(value_name))
+
+
 def features_table(frame: pd.DataFrame, *, value: str = "evolution_tendency",
                    curve_keys: Sequence[str] = CURVE_KEYS, threshold: float = 0.0,
                    include_edges: bool = True) -> pd.DataFrame:
     """Features of every curve of an etc table (columns ``order``, ``frequency_hz`` and
     ``value``): one row per feature with the ``curve_keys`` columns, ``kind``, ``order``,
-    ``frequency_hz``, ``value`` and ``at_edge``."""
+    ``frequency_hz``, the feature's value in a column named ``value``, and ``at_edge``."""
     keys = [k for k in curve_keys if k in frame.columns]
     rows = []
     groups = frame.groupby(keys, sort=True, dropna=False) if keys else [((), frame)]
@@ -93,7 +115,6 @@ def features_table(frame: pd.DataFrame, *, value: str = "evolution_tendency",
         key = key if isinstance(key, tuple) else (key,)
         feats = find_features(part["order"].to_numpy(), part["frequency_hz"].to_numpy(),
                               part[value].to_numpy(), threshold=threshold, include_edges=include_edges)
-        for feat in feats.all():
-            rows.append({**dict(zip(keys, key)), **feat._asdict()})
-    columns = keys + list(EtcFeature._fields)
-    return pd.DataFrame(rows, columns=columns)
+        for row in _feature_rows(feats, value):
+            rows.append({**dict(zip(keys, key)), **row})
+    return pd.DataFrame(rows, columns=keys + _feature_columns(value))

@@ -90,7 +90,7 @@ def _sort_key(values: tuple):
 
 def plot_etc(frame: pd.DataFrame, *, curve_by: str | Sequence[str] | None = None,
              wheels: Sequence[str] | None = None, normalization: str = "curve",
-             x: str = "frequency_hz", labels: Mapping | None = None,
+             value: str | None = None, x: str = "frequency_hz", labels: Mapping | None = None,
              legend_title: str | None = None, title: str | None = None,
              mark_peaks: bool = True, peak_threshold: float = 0.0,
              figsize: tuple[float, float] | None = None, axes=None) -> Figure:
@@ -108,6 +108,8 @@ def plot_etc(frame: pd.DataFrame, *, curve_by: str | Sequence[str] | None = None
         front_outer, front_inner, rear_outer, rear_inner).
     normalization : ``curve`` (each curve max|E| = 1), ``joint`` (max|E| over all curves
         of the figure = 1) or ``none``; applied to ``evolution_tendency``.
+    value : plot this column as it is instead (e.g. ``etc_normalized`` as the table
+        carries it, or ``evolution_tendency``); ``normalization`` is then not applied.
     x : ``frequency_hz`` (default; order on the secondary axis) or ``order``.
     labels : optional mapping from a curve_by value (or tuple of values) to a legend label.
     legend_title, title : legend title (default: the curve_by column names) and figure title.
@@ -124,7 +126,7 @@ def plot_etc(frame: pd.DataFrame, *, curve_by: str | Sequence[str] | None = None
         raise ValueError(f"normalization must be one of {', '.join(NORMALIZATIONS)}; got {normalization!r}")
     if x not in ("frequency_hz", "order"):
         raise ValueError(f"x must be 'frequency_hz' or 'order', got {x!r}")
-    required = ("wheel", "order", "frequency_hz", "evolution_tendency")
+    required = ("wheel", "order", "frequency_hz", value or "evolution_tendency")
     missing = [c for c in required if c not in frame.columns]
     if missing:
         raise ValueError(f"etc table lacks column(s) {', '.join(missing)}")
@@ -157,8 +159,16 @@ def plot_etc(frame: pd.DataFrame, *, curve_by: str | Sequence[str] | None = None
         raise ValueError(f"curve_by column(s) {', '.join(bad)} not in the table")
 
     # Normalise over the figure: per curve (case and wheel) or jointly over all curves drawn.
-    data["_plot_value"] = normalize_frame(data, normalization, value="evolution_tendency",
-                                          curve_keys=curve_keys + ["wheel"])
+    if value is None:
+        data["_plot_value"] = normalize_frame(data, normalization, value="evolution_tendency",
+                                              curve_keys=curve_keys + ["wheel"])
+        y_label = _Y_LABELS[normalization]
+        normalized = normalization != "none"
+    else:
+        data["_plot_value"] = data[value].astype(float)
+        normalized = value != "evolution_tendency"
+        y_label = {"evolution_tendency": _Y_LABELS["none"],
+                   "etc_normalized": "normalised evolution tendency $E/\\max|E|$ (–)"}.get(value, value)
 
     # One colour and label per case, shared by all panels.
     cases = data.groupby(curve_keys, sort=False, dropna=False)[curve_by].first()
@@ -221,13 +231,13 @@ def plot_etc(frame: pd.DataFrame, *, curve_by: str | Sequence[str] | None = None
             ax.axhline(0.0, color="black", linewidth=0.8, zorder=2)
             ax.set_xlabel("excitation frequency $f$ (Hz)" if x == "frequency_hz" else "OOR order $\\theta$ (–)")
             if n_panel == 0:
-                ax.set_ylabel(_Y_LABELS[normalization])
+                ax.set_ylabel(y_label)
             ax.set_title(f"({chr(ord('a') + n_panel)}) {_wheel_title(wheel)}", loc="left")
             ax.text(0.985, 0.965, "growth", transform=ax.transAxes, ha="right", va="top",
                     fontsize=7.5, style="italic", color="0.35")
             ax.text(0.985, 0.035, "decay", transform=ax.transAxes, ha="right", va="bottom",
                     fontsize=7.5, style="italic", color="0.35")
-            if normalization != "none":
+            if normalized and np.nanmax(np.abs(data["_plot_value"].to_numpy(float))) <= 1.0 + 1e-9:
                 ax.set_ylim(-1.12, 1.12)
             if ratios:
                 r = np.asarray(ratios)
