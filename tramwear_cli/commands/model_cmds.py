@@ -1,0 +1,91 @@
+"""Inspection command ``modes``: natural frequencies of the tram module for each scenario case.
+
+User errors (bad file, key or value) print one message on stderr and exit with code 2.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any, List, Optional
+
+import typer
+
+from tramwear_cli.vehicle import axle_bridge_modes, default_contact_stiffness, model_from_case, vehicle_modes
+from tramwear_cli.vehicle.parameters import DEFAULT_PARAMETERS
+
+EXIT_USER_ERROR = 2
+
+
+def case_modes(case: dict[str, Any], parameters: Optional[dict[str, Any]] = None,
+               max_frequency_hz: Optional[float] = None) -> dict[str, Any]:
+    """Modes of one resolved case (the nested dict of ``Case.to_dict()``): the vehicle on the
+    track with the linearised contact, and the axle bridge's component modes. Plain data
+    (JSON-ready); frequencies in Hz, contact stiffness in N/m."""
+    model = model_from_case(case)
+    cs = default_contact_stiffness(model)
+    modes = vehicle_modes(model, cs)
+    if max_frequency_hz is not None:
+        modes = [m for m in modes if m.frequency_hz <= max_frequency_hz]
+    bridge = axle_bridge_modes(DEFAULT_PARAMETERS, model.axle_stiffness_factor, model.flexibility)
+    return {
+        "case_id": case.get("case_id", ""),
+        "parameters": dict(parameters or {}),
+        "flexibility": model.flexibility,
+        "wheelset": model.wheelset,
+        "axle_stiffness_factor": model.axle_stiffness_factor,
+        "curve_radius_m": None if model.curve_radius_m == float("inf") else model.curve_radius_m,
+        "speed_mps": model.speed_mps,
+        "contact": {"vertical_stiffness_n_per_m": cs.vertical, "lateral_stiffness_n_per_m": cs.lateral,
+                    "static_wheel_load_n": cs.normal_force},
+        "modes": [m.to_dict() for m in modes],
+        "axle_bridge_modes": [{"frequency_hz": b.frequency_hz, "label": b.label, "modal_mass_kg": b.modal_mass_kg}
+                              for b in bridge],
+    }
+
+
+def _print_case(result: dict[str, Any]) -> None:
+    radius = result["curve_radius_m"]
+    track = "straight" if radius is None else f"R = {radius:g} m"
+    typer.echo(f"case {result['case_id']}: {result['flexibility']}/{result['wheelset']}, "
+               f"c_eff = {result['axle_stiffness_factor']:g}, {track}, v = {result['speed_mps'] * 3.6:.1f} km/h")
+    c = result["contact"]
+    typer.echo(f"  contact springs per wheel: vertical {c['vertical_stiffness_n_per_m'] / 1e6:.0f} MN/m (Hertz at "
+               f"{c['static_wheel_load_n'] / 1e3:.1f} kN), lateral {c['lateral_stiffness_n_per_m'] / 1e6:.0f} MN/m")
+    for b in result["axle_bridge_modes"]:
+        typer.echo(f"  axle bridge component mode {b['frequency_hz']:7.2f} Hz  {b['label']}")
+    typer.echo("  vehicle on track:     f (Hz)   damping  mode")
+    for m in result["modes"]:
+        typer.echo(f"  {m['frequency_hz']:26.2f}   {100 * m['damping_ratio']:5.1f} %  {m['label']}")
+
+
+def modes(
+    file: Path = typer.Argument(..., help="Scenario YAML file.", show_default=False),
+    json_: bool = typer.Option(False, "--json", help="Print JSON: a list of cases with case_id, parameters, modes."),
+    set_: List[str] = typer.Option([], "--set", metavar="KEY=VALUE", help="Override a base key as `run` would."),
+    max_hz: Optional[float] = typer.Option(None, "--max-hz", min=0.0, help="List modes up to this frequency only."),
+) -> None:
+    """Natural frequencies of the tram module on the track for each case of a scenario.
+
+    Each mode is labelled by the coordinate and body with the largest kinetic-energy share and
+    the element group with the largest strain energy; the axle bridge's component modes
+    (configurations C, D) are listed too. Contact: linear springs at the static wheel load
+    (vertical Hertz stiffness, lateral no-slip patch stiffness), see docs/vehicle_model.md.
+    """
+    from tramwear_cli.scenario import ScenarioError, load_scenario
+
+    try:
+        scenario = load_scenario(file, set_)
+    except ScenarioError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        raise typer.Exit(code=EXIT_USER_ERROR)
+    results = [case_modes(case.to_dict(), case.parameters, max_hz) for case in scenario.cases()]
+    if json_:
+        typer.echo(json.dumps(results, indent=2))
+        return
+    for result in results:
+        _print_case(result)
+
+
+def register(app: typer.Typer) -> None:
+    app.command("modes", help=modes.__doc__)(modes)
