@@ -155,3 +155,22 @@ def test_invalid_input():
     vs[0] = np.nan
     with pytest.raises(ValueError, match="NaN"):
         patch_wear(g["p"], vs, g["slip"], g["dx"], g["xc"], 4, 3, V)
+
+
+def test_archard_global_law_on_the_projects_fastsim_output():
+    """Same law on real FASTSIM element arrays (Coulomb friction: q = μp where slipping)."""
+    fastsim_mod = pytest.importorskip("tramwear_cli.contact.fastsim")
+    k, mu, duration = 2e-3, 0.3, 0.5
+    res = fastsim_mod.fastsim(6e-3, 4e-3, 46e3, 82e9, 0.28, mu, 1e-3, -3e-3, 0.5, nx=30, ny=24, speed=V)
+    slip = np.asarray(res.slip, dtype=float)
+    p, q, vs, dx, xc = res.pressure, res.traction, res.slip_velocity, res.dx, res.xc
+    assert 0.05 < slip.mean() < 0.95                  # partial slip: both zones present
+    out = patch_wear(p, vs, slip, dx, xc, res.nx, res.ny, V, wear_map=WearMap.constant(k))
+    dy = 2 * 4e-3 / res.ny
+    volume = out.depth_m * (2 * 4e-3) * V * duration
+    area = dx * dy
+    in_slip = slip > 0.5
+    np.testing.assert_allclose(q[in_slip], mu * p[in_slip], rtol=1e-9)
+    assert volume == pytest.approx(k / H * np.sum(p[in_slip] * area[in_slip] * vs[in_slip] * duration), rel=1e-12)
+    assert volume == pytest.approx(k / (mu * H) * np.sum(q[in_slip] * area[in_slip] * vs[in_slip] * duration), rel=1e-9)
+    assert -6e-3 < out.x_wear_m < 6e-3
