@@ -39,5 +39,7 @@ def test_errors():
 
 @pytest.mark.parametrize("x, kappa", [(0.9, 1 / 60.0), (-0.9, 1 / 25.0), (3.0, 0.0)])
 def test_kernel_matches_pure_python(x, kappa):
-    # Same function with numba off (coverage of the kernel body).
-    np.testing.assert_allclose(rail_offsets_kernel(x, kappa), rail_offsets_kernel.py_func(x, kappa), rtol=1e-15)
+    # Same function with numba off (coverage of the kernel body); under NUMBA_DISABLE_JIT=1 the
+    # kernel is the plain Python function already.
+    py_func = getattr(rail_offsets_kernel, "py_func", rail_offsets_kernel)
+    np.testing.assert_allclose(rail_offsets_kernel(x, kappa), py_func(x, kappa), rtol=1e-15)

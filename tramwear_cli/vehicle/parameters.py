@@ -43,7 +43,7 @@ class TramParameters:
     carbody_cog_height: float = 1.5
     # Restraint by the omitted neighbouring modules (articulations), against the inertial frame.
     # Assumption (docs/vehicle_model.md §3.2): lifts car-body pitch from ≈0.7 Hz (springs only,
-    # tram-data §12.5) to ≈1.8 Hz and roll to ≈1.6 Hz, 20 % damped.
+    # tram-data §12.5) to ≈1.85 Hz (ζ ≈ 6 %); roll ends at ≈2.3 Hz (ζ ≈ 17 %).
     carbody_pitch_stiffness: float = 10.0e6
     carbody_roll_stiffness: float = 1.0e6
     carbody_pitch_damping: float = 0.12e6
@@ -92,6 +92,8 @@ class TramParameters:
     rim_tilt_inertia: float = 4.0
 
     # --- resilient wheel rubber (configs B, D), tram-data §12.6, in-contact mode picture --------
+    # Radial 160 kN/mm (RW2 range 50–200): unsprung mass on the rubber with the rim held by the
+    # rail at ≈102 Hz (bounce) and 123 Hz (roll) in B; docs/vehicle_model.md §5.
     rubber_radial_stiffness: float = 160.0e6  # whole wheel, in x and in z
     rubber_axial_stiffness: float = 30.0e6
     rubber_tilt_stiffness: float = 1.0e6  # about x and z
