@@ -15,6 +15,7 @@ from tramwear_cli.vehicle import (
     build_vehicle_model,
     contact_stiffness_matrix,
     default_contact_stiffness,
+    linear_static_state,
 )
 from tramwear_cli.vehicle.axle_bridge import reduce_bridge
 from tramwear_cli.vehicle.modes import rigid_body_count, vehicle_modes
@@ -151,23 +152,16 @@ def test_rim_map_follows_rigid_motions(config):
         np.testing.assert_allclose(m.rim_map[w] @ spin, [0, 0, 0, 0, 1, 0])
 
 
-def _static(m, kz, ky):
-    """Static equilibrium (K + K_contact) q = f_const; spins are free and unloaded (pinned)."""
-    K = m.K + contact_stiffness_matrix(m, kz, ky)
-    free = np.setdiff1d(np.arange(m.n_dof), m.spin_dofs)
-    q = np.zeros(m.n_dof)
-    q[free] = np.linalg.solve(K[np.ix_(free, free)], m.f_const[free])
-    loads = np.array([-kz * (m.rim_map[w][2] @ q) for w in range(4)])
-    lateral = np.array([-ky * ((m.rim_map[w][1] + m.r0 * m.rim_map[w][3]) @ q) for w in range(4)])
-    return q, loads, lateral
+def _static(m):
+    st = linear_static_state(m)
+    return st.q, st.wheel_loads, st.lateral_loads
 
 
 @pytest.mark.parametrize("wheelset", ["irw", "solid"])
 @pytest.mark.parametrize("config", CONFIGS)
 def test_static_equilibrium_straight_track_quarter_weight(config, wheelset):
     m = build(config, wheelset, radius=None, speed=6.0)
-    cs = default_contact_stiffness(m)
-    _, loads, lateral = _static(m, cs.vertical, cs.lateral)
+    _, loads, lateral = _static(m)
     np.testing.assert_allclose(loads, m.total_mass * P.gravity / 4, rtol=0.01)
     # Lateral forces balance. A rigid bridge gives none; the flexible cranked bridge bends under
     # the load and spreads its stub ends, which the (linear, no-slip) lateral contact springs
@@ -181,8 +175,7 @@ def test_static_equilibrium_straight_track_quarter_weight(config, wheelset):
 
 def test_static_equilibrium_in_the_curve_balances_centrifugal_force():
     m = build("D")
-    cs = default_contact_stiffness(m)
-    _, loads, lateral = _static(m, cs.vertical, cs.lateral)
+    _, loads, lateral = _static(m)
     assert loads.sum() == pytest.approx(m.total_mass * P.gravity, rel=1e-9)
     assert lateral.sum() == pytest.approx(m.total_mass * V60**2 / R60, rel=1e-9)  # towards +y (centre)
     outer, inner = loads[[0, 2]], loads[[1, 3]]

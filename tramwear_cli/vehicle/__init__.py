@@ -20,9 +20,11 @@ from tramwear_cli.vehicle.modes import (
     vehicle_modes,
 )
 from tramwear_cli.vehicle.parameters import DEFAULT_PARAMETERS, TramParameters
+from tramwear_cli.vehicle.statics import LinearStaticState, linear_static_state
 
 __all__ = [
-    "BridgeMode", "ContactStiffness", "DEFAULT_PARAMETERS", "Mode", "TramParameters", "VehicleModel", "WHEELS",
+    "BridgeMode", "ContactStiffness", "DEFAULT_PARAMETERS", "LinearStaticState", "Mode", "TramParameters", "VehicleModel", "WHEELS",
     "axle_bridge_modes", "bridge_fe_frequencies", "build_vehicle_model", "cant_mm_to_rad",
-    "contact_stiffness_matrix", "default_contact_stiffness", "hertz_contact", "model_from_case", "vehicle_modes",
+    "contact_stiffness_matrix", "default_contact_stiffness", "hertz_contact", "linear_static_state", "model_from_case",
+    "vehicle_modes",
 ]
