@@ -1,0 +1,166 @@
+"""From a resolved case to the kernel's arrays: done once per case.
+
+The object layer (scenario dict, vehicle model, profiles, friction preset) is turned into
+plain float64 arrays and one packed parameter vector here; the kernels never see objects.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from tramwear_cli.contact.friction import FRICTION_VARIANTS
+from tramwear_cli.contact.hertz import contact_modulus
+from tramwear_cli.contact.search import contact_tables
+from tramwear_cli.profiles import load_rail_profile, load_wheel_profile
+from tramwear_cli.profiles.geometry import HALF_CONTACT_SPACING_M
+from tramwear_cli.simulation import layout as L
+from tramwear_cli.track.curve import rail_offsets
+from tramwear_cli.vehicle import DEFAULT_PARAMETERS, TramParameters, VehicleModel, build_vehicle_model
+from tramwear_cli.wear import DEFAULT_HARDNESS_PA
+
+WHEEL_NAMES = ("front_outer", "front_inner", "rear_outer", "rear_inner")
+
+YOUNG_MODULUS_PA = 210.0e9
+POISSON_RATIO = 0.30
+"""Wheel and rail steel (tram-data.md §12.1; physics.md §1.5)."""
+SHEAR_MODULUS_PA = YOUNG_MODULUS_PA / (2.0 * (1.0 + POISSON_RATIO))
+E_STAR_PA = contact_modulus(YOUNG_MODULUS_PA, POISSON_RATIO)
+
+FLANGE_ANGLE_RAD = math.radians(70.0)
+"""Flange angle of the wheel profiles (tram-data.md §12.2, assumption) for the Nadal limit."""
+
+CLIMB_DISTANCE_M = 2.0
+"""Running distance over which Y/Q is averaged for the wheel-climb check (the 2 m window of
+EN 14363's flange-climbing assessment)."""
+
+LOSS_OF_CONTACT_S = 0.02
+"""A wheel without any contact for longer than this ends the run (loss of contact)."""
+
+
+def nadal_limit(flange_angle_rad: float, mu: float) -> float:
+    """Nadal's flange-climb limit Y/Q = (tan γ − μ)/(1 + μ tan γ) (Nadal 1896)."""
+    t = math.tan(flange_angle_rad)
+    return (t - mu) / (1.0 + mu * t)
+
+
+@dataclass(frozen=True, eq=False)
+class KernelInputs:
+    """Everything the integrator kernel needs for one case, as plain arrays."""
+
+    model: VehicleModel
+    par: np.ndarray
+    nx: int
+    ny: int
+    a0: np.ndarray
+    AK: np.ndarray
+    AC: np.ndarray
+    Bw: np.ndarray
+    rim_map: np.ndarray
+    rim_centre: np.ndarray
+    side: np.ndarray
+    rail_dy: np.ndarray
+    rail_dpsi: np.ndarray
+    bounded: np.ndarray
+    wheel_arrays: tuple
+    rail_arrays: tuple
+    n_bins: int
+    revolutions: int
+    settle_s: float
+    transient_s: float
+
+    @property
+    def dt(self) -> float:
+        return float(self.par[L.P_DT])
+
+    @property
+    def spin_row(self) -> np.ndarray:
+        """(4, n) rows of ``rim_map`` giving each rim's rotation about its axle."""
+        return np.ascontiguousarray(self.rim_map[:, 4, :])
+
+
+def case_speed_mps(case: dict) -> float:
+    return float(case["operation"]["speed_mps"])
+
+
+def build_kernel_inputs(case: dict, params: TramParameters = DEFAULT_PARAMETERS) -> KernelInputs:
+    """Resolve a case (nested dict of the scenario format) into kernel arrays."""
+    track = case["track"]
+    vehicle = case["vehicle"]
+    contact = case["contact"]
+    solver = case["solver"]
+    speed = case_speed_mps(case)
+    radius = track.get("curve_radius_m")
+    # Cant: rise of the outer rail over the distance between the nominal contact points.
+    cant_rad = math.asin(float(track.get("cant_mm", 0.0)) * 1e-3 / (2.0 * HALF_CONTACT_SPACING_M))
+    model = build_vehicle_model(
+        params,
+        flexibility=vehicle["flexibility"],
+        wheelset=vehicle["wheelset"],
+        axle_stiffness_factor=float(vehicle["axle_stiffness_factor"]),
+        speed_mps=speed,
+        curve_radius_m=radius,
+        cant_rad=cant_rad,
+    )
+    friction = FRICTION_VARIANTS[contact["friction"]]
+    tables = contact_tables(load_wheel_profile(contact["wheel_profile"]),
+                            load_rail_profile(contact["rail_profile"]), r0=model.r0)
+    nx, ny = (int(v) for v in solver["fastsim_grid"])
+
+    par = np.zeros(L.P_SIZE)
+    par[L.P_SPEED] = speed
+    par[L.P_YAW_RATE] = model.yaw_rate
+    par[L.P_SPIN_RATE] = model.spin_rate
+    par[L.P_R0] = model.r0
+    par[L.P_LC] = model.half_contact_spacing
+    par[L.P_SHEAR_MOD] = SHEAR_MODULUS_PA
+    par[L.P_POISSON] = POISSON_RATIO
+    par[L.P_E_STAR] = E_STAR_PA
+    par[L.P_MU0] = friction.mu0
+    par[L.P_FRIC_A] = friction.A
+    par[L.P_FRIC_B] = friction.B
+    if friction.method == "polach":
+        par[L.P_METHOD] = 1.0
+        par[L.P_KA] = friction.kA
+        par[L.P_KS] = friction.kS
+    par[L.P_FLEX] = 1.0  # Polach variants: set per contact in the kernel
+    par[L.P_HARDNESS] = DEFAULT_HARDNESS_PA
+    par[L.P_DT] = float(solver["time_step_s"])
+    par[L.P_NADAL] = nadal_limit(FLANGE_ANGLE_RAD, friction.mu0)
+    par[L.P_CLIMB_DISTANCE] = CLIMB_DISTANCE_M
+    par[L.P_LOSS_TIME] = LOSS_OF_CONTACT_S
+
+    Minv = np.linalg.inv(model.M)
+    rim_map = np.ascontiguousarray(model.rim_map, dtype=np.float64)
+    Bw = np.ascontiguousarray(np.stack([Minv @ rim_map[w].T for w in range(4)]))
+    rail_dy = np.zeros(4)
+    rail_dpsi = np.zeros(4)
+    for w in range(4):
+        rail_dy[w], rail_dpsi[w] = rail_offsets(float(model.rim_centre[w, 0]), radius)
+    bounded = np.ones(model.n_dof)
+    bounded[np.asarray(model.spin_dofs, dtype=int)] = 0.0  # free spin angles grow with time
+
+    return KernelInputs(
+        model=model,
+        par=par,
+        nx=nx,
+        ny=ny,
+        a0=np.ascontiguousarray(Minv @ model.f_const),
+        AK=np.ascontiguousarray(Minv @ model.K),
+        AC=np.ascontiguousarray(Minv @ model.C),
+        Bw=Bw,
+        rim_map=rim_map,
+        rim_centre=np.ascontiguousarray(model.rim_centre, dtype=np.float64),
+        side=np.ascontiguousarray(model.side, dtype=np.float64),
+        rail_dy=rail_dy,
+        rail_dpsi=rail_dpsi,
+        bounded=bounded,
+        wheel_arrays=tuple(tables[0:5]),
+        rail_arrays=tuple(tables[5:10]),
+        n_bins=int(solver["circumferential_bins"]),
+        revolutions=int(solver["revolutions"]),
+        settle_s=float(solver["settle_s"]),
+        transient_s=float(solver["transient_s"]),
+    )

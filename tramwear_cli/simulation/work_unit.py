@@ -1,0 +1,216 @@
+"""The settled curving state of a case and the work units that run OOR orders from it.
+
+    settled = settle_case(case)                       # once per case
+    rows = run_unit(case, settled, "front_outer", [1, 2, 3])
+
+``settle_case`` finds the steady curving state without OOR (a static estimate, then
+dynamic settling) and runs the baseline (no OOR) from it; ``run_unit`` runs, for each order,
+the same recording window with the OOR ``A0 cos(θβ)`` on the excited wheel and returns the
+circumferential wear of every wheel minus the baseline (DESIGN.md §2: subtracting the
+baseline removes transients and numerical noise that the OOR does not cause).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from tramwear_cli.contact.hertz import hertz_from_force_kernel
+from tramwear_cli.etc import harmonic_deviation
+from tramwear_cli.simulation import layout as L
+from tramwear_cli.simulation.kernel import MAX_PATCHES, N_SEARCH_FIELDS, F_A, F_B, search_contact_kernel
+from tramwear_cli.simulation.runs import RunOutput, recording_steps, run
+from tramwear_cli.simulation.setup import WHEEL_NAMES, KernelInputs, build_kernel_inputs
+
+SETTLE_EXTRA_DAMPING_1PS = 10.0
+"""Mass-proportional damping (1/s) added to every bounded coordinate during the first half of
+the settling time (dynamic relaxation): it critically damps the ≈1 Hz car-body modes so the
+curving state is reached in about a second; the second half runs the true dynamics."""
+
+SETTLED_VELOCITY_TOL_MPS = 2.0e-3
+"""Largest rate of a bounded coordinate (m/s or rad/s) accepted as settled."""
+
+
+class SimulationFailure(Exception):
+    """A case or unit that cannot be simulated; the message is the reason recorded."""
+
+
+@dataclass(eq=False)
+class SettledState:
+    """Steady curving state of one case and its no-OOR baseline over the recording window."""
+
+    case_id: str
+    q: np.ndarray
+    v: np.ndarray
+    baseline_wear: np.ndarray      # (4, n_bins) wear per revolution (m)
+    baseline_stats: np.ndarray     # (4, S_SIZE)
+    patches: np.ndarray            # (4, MAX_PATCHES, K_SIZE) contact of the settled state
+    n_patches: np.ndarray          # (4,)
+    residual_rate: float           # largest |rate| of a bounded coordinate at the end of settling
+    wall_time_s: float
+    info: dict = field(default_factory=dict)
+
+    def save(self, path: Path) -> None:
+        path = Path(path)
+        tmp = path.with_name(path.name + ".tmp.npz")
+        np.savez(tmp, case_id=np.array(self.case_id), q=self.q, v=self.v,
+                 baseline_wear=self.baseline_wear, baseline_stats=self.baseline_stats,
+                 patches=self.patches, n_patches=self.n_patches,
+                 residual_rate=np.array(self.residual_rate), wall_time_s=np.array(self.wall_time_s))
+        tmp.replace(path)
+
+    @classmethod
+    def load(cls, path: Path) -> "SettledState":
+        with np.load(Path(path)) as d:
+            return cls(case_id=str(d["case_id"]), q=d["q"], v=d["v"],
+                       baseline_wear=d["baseline_wear"], baseline_stats=d["baseline_stats"],
+                       patches=d["patches"], n_patches=d["n_patches"],
+                       residual_rate=float(d["residual_rate"]), wall_time_s=float(d["wall_time_s"]))
+
+
+def _case_key(case: dict) -> str:
+    import json
+    return json.dumps({k: v for k, v in case.items() if k != "excitation"}, sort_keys=True, default=str)
+
+
+@lru_cache(maxsize=8)
+def _inputs_cached(key: str) -> KernelInputs:
+    import json
+    return build_kernel_inputs(json.loads(key))
+
+
+def kernel_inputs(case: dict) -> KernelInputs:
+    """Kernel arrays of a case, cached per process (all units of a case share them)."""
+    return _inputs_cached(_case_key(case))
+
+
+def static_estimate(inputs: KernelInputs) -> np.ndarray:
+    """Linear static estimate of the loaded state: K q = f_const with every rim held by
+    penalty springs at its rail — vertically by the secant Hertz stiffness at the static wheel
+    load (so the rims start at the static penetration), laterally and in yaw softly at the
+    rail's position and direction. It places the sprung masses near their curving equilibrium
+    so that dynamic settling only has to resolve the wheel–rail part."""
+    model = inputs.model
+    n = model.n_dof
+    out = np.zeros((MAX_PATCHES, N_SEARCH_FIELDS))
+    par = inputs.par
+    k_found = search_contact_kernel(*inputs.wheel_arrays, *inputs.rail_arrays, par[L.P_R0],
+                                    0.0, -1.0e-5, 0.0, 0.0, 0.0, out)
+    if k_found < 1:
+        raise SimulationFailure("no tread contact found for the centred wheel: check the wheel and rail profiles")
+    pen, _, _, _ = hertz_from_force_kernel(out[0, F_A], out[0, F_B], model.wheel_static_load, par[L.P_E_STAR])
+    k_vertical = model.wheel_static_load / pen
+    K = model.K.copy()
+    f = model.f_const.copy()
+    for w in range(4):
+        T = inputs.rim_map[w]
+        k = np.array([1.0e7, 1.0e7, k_vertical, 0.0, 0.0, 0.0])
+        anchor = np.array([0.0, inputs.rail_dy[w], -pen, 0.0, 0.0, inputs.rail_dpsi[w]])
+        K += T.T @ (k[:, None] * T)
+        f += T.T @ (k * anchor)
+    free = inputs.bounded == 0.0
+    K[free, free] += 1.0  # pin the free spin angles (they carry no static load)
+    return np.linalg.solve(K, f)
+
+
+def settle_case(case: dict) -> SettledState:
+    """Settled curving state and no-OOR baseline of a case (computed once per case)."""
+    t0 = time.perf_counter()
+    try:
+        inputs = kernel_inputs(case)
+    except (KeyError, ValueError) as exc:
+        raise SimulationFailure(f"case could not be set up: {exc}") from exc
+    q0 = static_estimate(inputs)
+    v0 = np.zeros_like(q0)
+    n_half = max(1, int(round(0.5 * inputs.settle_s / inputs.dt)))
+    damping = SETTLE_EXTRA_DAMPING_1PS * inputs.bounded
+    relaxed = run(inputs, q0, v0, n_half, extra_damping=damping)
+    _check(relaxed, "settling (dynamic relaxation)")
+    settled = run(inputs, relaxed.q, relaxed.v, n_half)
+    _check(settled, "settling")
+    residual = float(np.max(np.abs(settled.v[inputs.bounded != 0.0])))
+    baseline = _recording_run(inputs, settled.q, settled.v, None, 0)
+    _check(baseline, "baseline run")
+    return SettledState(
+        case_id=str(case.get("case_id", "")), q=settled.q, v=settled.v,
+        baseline_wear=baseline.wear_per_revolution(), baseline_stats=baseline.stats,
+        patches=settled.patches, n_patches=settled.n_patches, residual_rate=residual,
+        wall_time_s=time.perf_counter() - t0)
+
+
+def _check(out: RunOutput, stage: str) -> None:
+    if not out.ok:
+        raise SimulationFailure(f"{stage}: {out.reason}")
+
+
+def _recording_run(inputs: KernelInputs, q, v, wheel: int | None, order: int,
+                   amplitude_m: float = 0.0) -> RunOutput:
+    """Transient (with the OOR ramped in over its first half), then the recording window."""
+    n_transient = int(round(inputs.transient_s / inputs.dt))
+    n_record = recording_steps(inputs, inputs.revolutions)
+    amp = np.zeros(4)
+    orders = np.zeros(4)
+    if wheel is not None:
+        amp[wheel] = amplitude_m
+        orders[wheel] = order
+    return run(inputs, q, v, n_transient + n_record, oor_amp=amp, oor_order=orders,
+               ramp_s=0.5 * inputs.transient_s, record_from_step=n_transient,
+               revolutions=inputs.revolutions)
+
+
+STAT_COLUMNS = ("normal_force_mean_n", "normal_force_min_n", "normal_force_max_n",
+                "creepage_x_mean", "creepage_y_mean", "spin_mean_1pm", "patches_mean",
+                "patches_max")
+
+
+def _stat_values(st: np.ndarray) -> dict:
+    c = st[L.S_COUNT]
+    if c <= 0:
+        return {name: float("nan") for name in STAT_COLUMNS} | {"rolling_radius_m": float("nan")}
+    return {
+        "normal_force_mean_n": st[L.S_N_SUM] / c,
+        "normal_force_min_n": st[L.S_N_MIN],
+        "normal_force_max_n": st[L.S_N_MAX],
+        "creepage_x_mean": st[L.S_XI_X_SUM] / c,
+        "creepage_y_mean": st[L.S_XI_Y_SUM] / c,
+        "spin_mean_1pm": st[L.S_PHI_SUM] / c,
+        "patches_mean": st[L.S_PATCH_SUM] / c,
+        "patches_max": st[L.S_PATCH_MAX],
+        "rolling_radius_m": st[L.S_RADIUS_SUM] / c,
+    }
+
+
+def run_unit(case: dict, settled: SettledState, wheel: str, orders) -> pd.DataFrame:
+    """OOR runs of ``orders`` on the excited ``wheel``; one row per (order, measured wheel)."""
+    inputs = kernel_inputs(case)
+    w_exc = WHEEL_NAMES.index(wheel)
+    amplitude = float(case["excitation"]["amplitude_m"])
+    n_bins = inputs.n_bins
+    rows = []
+    for order in orders:
+        t0 = time.perf_counter()
+        out = _recording_run(inputs, settled.q, settled.v, w_exc, int(order), amplitude)
+        wall = time.perf_counter() - t0
+        wear = out.wear_per_revolution() - settled.baseline_wear
+        sim_time = out.steps * inputs.dt
+        for w, name in enumerate(WHEEL_NAMES):
+            # Sampled at the bin centres, where the accumulated bin averages stand.
+            initial = harmonic_deviation(int(order), n_bins, amplitude) if w == w_exc else np.zeros(n_bins)
+            row = {
+                "excited_wheel": wheel, "order": int(order), "wheel": name,
+                "status": "ok" if out.ok else "failed", "reason": out.reason,
+                "amplitude_m": amplitude, "speed_mps": float(inputs.par[L.P_SPEED]),
+                "n_bins": n_bins,
+                "wear_m": wear[w].tolist() if out.ok else [float("nan")] * n_bins,
+                "initial_m": initial.tolist(),
+            }
+            row.update(_stat_values(out.stats[w]))
+            row.update({"revolutions": float(out.revolutions[w]), "time_step_s": inputs.dt,
+                        "sim_time_s": sim_time, "wall_time_s": wall})
+            rows.append(row)
+    return pd.DataFrame(rows)
