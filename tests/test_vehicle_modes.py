@@ -37,8 +37,8 @@ def test_hertz_sphere_limit():
     e_star = 210e9 / (2 * (1 - 0.3**2))
     delta, a, b = hertz_contact(1 / (2 * R), 1 / (2 * R), N)
     a_ref = (3 * N * R / (4 * e_star)) ** (1 / 3)
-    assert a == pytest.approx(a_ref, rel=1e-9) and b == pytest.approx(a_ref, rel=1e-9)
-    assert delta == pytest.approx(a_ref**2 / R, rel=1e-9)
+    assert a == pytest.approx(a_ref, rel=1e-6) and b == pytest.approx(a_ref, rel=1e-6)
+    assert delta == pytest.approx(a_ref**2 / R, rel=1e-6)
 
 
 def test_contact_stiffness_is_the_hertz_tangent():

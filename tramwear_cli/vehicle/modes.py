@@ -20,9 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
-import scipy.optimize
-import scipy.special
 
+from tramwear_cli.contact.hertz import hertz_from_force_kernel
 from tramwear_cli.vehicle.model import VehicleModel
 from tramwear_cli.vehicle.parameters import STEEL_SHEAR_MODULUS_PA
 
@@ -36,30 +35,10 @@ def hertz_contact(A: float, B: float, normal_force: float, young: float = STEEL_
                   poisson: float = STEEL_POISSON) -> tuple[float, float, float]:
     """Hertz contact of two equal steel bodies: returns (approach δ (m), a (m, along the
     direction of A), b (m, along B)) for the half relative curvatures A, B (1/m) and the normal
-    force N (N). physics.md §1.2–1.3 after CONTACT's ``hzcalc3d`` (Vollebregt): the semi-axis
-    ratio g from A_min/A_max = g²(K − E)/(E − g²K), c = [3Nρ E/(4π E* √g)]^{1/3},
-    δ = 2(c√g)² K/(ρ E), ρ = 2/(A + B), E* = E_young/(2(1 − ν²))."""
+    force N (N), E* = E_young/(2(1 − ν²)). physics.md §1.2–1.3 after CONTACT's ``hzcalc3d``;
+    computed by the contact library's ``hertz_from_force_kernel`` (one implementation)."""
     e_star = young / (2.0 * (1.0 - poisson**2))
-    ratio = min(A, B) / max(A, B)
-
-    def curv_ratio(g: float) -> float:
-        m = 1.0 - g * g
-        K, E = scipy.special.ellipk(m), scipy.special.ellipe(m)
-        return g * g * (K - E) / (E - g * g * K)
-
-    if ratio > 1.0 - 1e-9:
-        g = 1.0
-    else:
-        g = scipy.optimize.brentq(lambda x: curv_ratio(x) - ratio, 1e-4, 1.0 - 1e-7, xtol=1e-14)
-    m = 1.0 - g * g
-    K, E = scipy.special.ellipk(m), scipy.special.ellipe(m)
-    if g == 1.0:
-        K = E = math.pi / 2.0
-    rho = 2.0 / (A + B)
-    c = (3.0 * normal_force * rho * E / (4.0 * math.pi * e_star * math.sqrt(g))) ** (1.0 / 3.0)
-    major, minor = c / math.sqrt(g), c * math.sqrt(g)
-    delta = 2.0 * minor**2 * K / (rho * E)
-    a, b = (major, minor) if A <= B else (minor, major)  # major axis along the smaller curvature
+    delta, a, b, _p0 = hertz_from_force_kernel(float(A), float(B), float(normal_force), e_star)
     return delta, a, b
 
 
