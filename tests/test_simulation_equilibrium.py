@@ -1,0 +1,47 @@
+"""Settled states against statics (issue 4 "Static equilibrium", "Steady curving")."""
+
+import numpy as np
+import pytest
+
+from tramwear_cli.scenario import load_scenario
+from tramwear_cli.simulation.inspect import angles_of_attack_mrad, force_balance, patch_table, wheel_forces
+from tramwear_cli.simulation.work_unit import kernel_inputs, settle_case
+
+FAST = ["solver.time_step_s=5e-5", "solver.settle_s=1.0", "solver.revolutions=1", "solver.transient_s=0.05"]
+
+
+def _case(*overrides):
+    return load_scenario("scenarios/r60.yaml", overrides=list(overrides)).cases()[0].to_dict()
+
+
+def test_straight_track_wheels_share_the_weight():
+    case = _case("track.curve_radius_m=null", "operation.lateral_acceleration_mps2=null",
+                 "operation.speed_kmh=30", *FAST)
+    inputs = kernel_inputs(case)
+    settled = settle_case(case)
+    vertical = wheel_forces(inputs, settled)[:, 2]
+    share = inputs.model.total_mass * inputs.model.gravity / 4.0
+    np.testing.assert_allclose(vertical, share, rtol=0.01)
+    for wheel in patch_table(inputs, settled):
+        assert len(wheel["patches"]) == 1, wheel
+        assert abs(wheel["patches"][0]["contact_angle_deg"]) < 10.0  # tread contact
+
+
+@pytest.mark.slow
+def test_steady_curving_r60_balances_the_centrifugal_force():
+    """R = 60 m, 22.5 km/h, case D, friction I (the shipped r60 scenario, default solver)."""
+    case = _case()
+    inputs = kernel_inputs(case)
+    settled = settle_case(case)
+    balance = force_balance(inputs, settled)
+    # The rails push the module inwards (+y for a left-hand curve) with its centrifugal force.
+    assert balance["lateral_contact_force_n"] == pytest.approx(balance["centrifugal_force_n"], rel=0.01)
+    assert balance["vertical_contact_force_n"] == pytest.approx(balance["weight_n"], rel=0.01)
+    wheels = {w["wheel"]: w["patches"] for w in patch_table(inputs, settled)}
+    outer = sorted(p["contact_angle_deg"] for p in wheels["front_outer"])
+    assert len(outer) == 2 and outer[0] < 10.0 and outer[1] > 50.0  # tread + flange
+    inner = wheels["front_inner"]
+    assert len(inner) == 1 and abs(inner[0]["contact_angle_deg"]) < 10.0
+    attack = angles_of_attack_mrad(inputs, settled)
+    # Leading bridge turned outwards of the tangent (flange-leading), a few tens of mrad at most.
+    assert -40.0 < attack["front_bridge"] < -5.0
