@@ -20,3 +20,12 @@ BACK_TO_BACK_M = 1.380
 WHEELSET_GAUGE_M = 1.425
 """Distance between the flange faces measured 10 mm above the running circle: 10 mm total
 flangeway play on 1435 mm gauge (tram-data.md W14)."""
+
+GAUGE_MEASURING_DEPTH_M = 0.010
+"""Track gauge is measured 10 mm below the top of rail, the wheelset gauge (flange
+thickness) 10 mm radially outside the running circle: both at the same level when the
+wheel sits on the rail (tram-data.md T2, T3)."""
+
+FLANGEWAY_CLEARANCE_M = 0.5 * (TRACK_GAUGE_M - WHEELSET_GAUGE_M)
+"""Lateral play between flange face and rail gauge face per side for a centred wheelset,
+measured at the gauge level: (1435 − 1425)/2 = 5 mm (tram-data.md W14)."""
