@@ -1,4 +1,5 @@
-"""Inspection command ``modes``: natural frequencies of the tram module for each scenario case.
+"""Inspection commands: ``modes`` (natural frequencies of the tram module) and ``contact``
+(the settled wheel–rail contact) for each scenario case.
 
 User errors (bad file, key or value) print one message on stderr and exit with code 2.
 """
@@ -87,5 +88,88 @@ def modes(
         _print_case(result)
 
 
+def case_contact(case: dict[str, Any], parameters: Optional[dict[str, Any]] = None) -> dict[str, Any]:
+    """Settled curving state of one case (``simulation.settle_case``) as plain data: every
+    wheel's patches, the angles of attack of the axle bridges and the force balance."""
+    from tramwear_cli.simulation.inspect import angles_of_attack_mrad, force_balance, patch_table
+    from tramwear_cli.simulation.work_unit import kernel_inputs, settle_case
+
+    inputs = kernel_inputs(case)
+    settled = settle_case(case)
+    return {
+        "case_id": case.get("case_id", ""),
+        "parameters": dict(parameters or {}),
+        "speed_mps": inputs.model.speed_mps,
+        "settle_residual_rate": settled.residual_rate,
+        "angle_of_attack_mrad": angles_of_attack_mrad(inputs, settled),
+        "force_balance": force_balance(inputs, settled),
+        "wheels": patch_table(inputs, settled),
+    }
+
+
+def _print_contact(result: dict[str, Any]) -> None:
+    typer.echo(f"case {result['case_id']} {result['parameters'] or ''}  v = {result['speed_mps'] * 3.6:.1f} km/h")
+    aoa = result["angle_of_attack_mrad"]
+    typer.echo(f"  angle of attack: front bridge {aoa['front_bridge']:+.1f} mrad, rear bridge {aoa['rear_bridge']:+.1f} mrad"
+               " (+ = nose towards the curve centre)")
+    fb = result["force_balance"]
+    typer.echo(f"  lateral contact force {fb['lateral_contact_force_n'] / 1e3:.2f} kN vs centrifugal "
+               f"{fb['centrifugal_force_n'] / 1e3:.2f} kN; vertical {fb['vertical_contact_force_n'] / 1e3:.2f} kN vs weight "
+               f"{fb['weight_n'] / 1e3:.2f} kN")
+    typer.echo("  wheel         y_wheel  y_rail  angle    N       xi_x       xi_y     spin     a     b")
+    typer.echo("                 (mm)    (mm)   (deg)   (kN)                        (1/m)   (mm)  (mm)")
+    for wheel in result["wheels"]:
+        for k, p in enumerate(wheel["patches"]):
+            name = wheel["wheel"] if k == 0 else ""
+            typer.echo(f"  {name:12s} {p['y_wheel_mm']:7.1f} {p['y_rail_mm']:7.1f} {p['contact_angle_deg']:6.1f} "
+                       f"{p['normal_force_n'] / 1e3:6.1f} {p['longitudinal_creepage']:10.2e} {p['lateral_creepage']:10.2e} "
+                       f"{p['spin_creepage_1pm']:8.3f} {p['semi_axis_a_mm']:5.1f} {p['semi_axis_b_mm']:5.1f}")
+        if not wheel["patches"]:
+            typer.echo(f"  {wheel['wheel']:12s} no contact")
+
+
+def contact(
+    file: Path = typer.Argument(..., help="Scenario YAML file.", show_default=False),
+    json_: bool = typer.Option(False, "--json", help="Print JSON: a list of cases with case_id, parameters, wheels."),
+    plot: Optional[Path] = typer.Option(None, "--plot", help="Draw the patches on the profiles into this image file."),
+    set_: List[str] = typer.Option([], "--set", metavar="KEY=VALUE", help="Override a base key as `run` would."),
+) -> None:
+    """Wheel–rail contact of the settled curving state of each case of a scenario.
+
+    Settles each case as `run` does (static estimate, dynamic settling) and prints every
+    wheel's contact patches: lateral position on wheel and rail (profile coordinates, + towards
+    the field side), contact angle, normal force, creepages and semi-axes; plus the angles of
+    attack and the force balance against the centrifugal force.
+    """
+    from tramwear_cli.scenario import ScenarioError, load_scenario
+    from tramwear_cli.simulation.work_unit import SimulationFailure
+
+    try:
+        scenario = load_scenario(file, set_)
+    except ScenarioError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        raise typer.Exit(code=EXIT_USER_ERROR)
+    results = []
+    for case in scenario.cases():
+        try:
+            results.append(case_contact(case.to_dict(), case.parameters))
+        except SimulationFailure as exc:
+            typer.echo(f"case {case.case_id}: settling failed: {exc}", err=True)
+    if json_:
+        typer.echo(json.dumps(results, indent=2))
+    else:
+        for result in results:
+            _print_contact(result)
+    if plot is not None and results:
+        from tramwear_cli.simulation.contact_plot import plot_contact_patches
+
+        fig = plot_contact_patches(scenario.cases()[0].to_dict(), results[0])
+        fig.savefig(plot, dpi=150, bbox_inches="tight")
+        typer.echo(f"figure -> {plot}")
+    if len(results) < len(scenario.cases()):
+        raise typer.Exit(code=1)
+
+
 def register(app: typer.Typer) -> None:
     app.command("modes", help=modes.__doc__)(modes)
+    app.command("contact", help=contact.__doc__)(contact)
