@@ -24,7 +24,9 @@ import math
 from typing import NamedTuple
 
 import numba
+import numpy as np
 
+from .fastsim import fastsim_kernel
 from .kalker import kalker_coefficients_kernel
 
 
@@ -71,45 +73,61 @@ def polach_kernel(a, b, normal_force, G, C11, C22, C23, mu, kA, kS, xi_x, xi_y, 
     return fx, fy
 
 
-@numba.njit(cache=True)
-def _kalker_curve(x):
-    """Polach's creep function with kA = kS = 1 (normalised by 2Q mu/pi)."""
-    return x / (1.0 + x * x) + math.atan(x)
+def _fastsim_curve():
+    """FASTSIM's normalised creep curve h(eps) = |F|/(mu Q) against Polach's eps
+    (physics.md §4.2: eps = pi G a b C11 xi/(4 Q mu)), pure longitudinal creep, a = b,
+    Coulomb friction, 40 x 40 grid. Computed once at import (about 250 FASTSIM calls)."""
+    a = b = 5e-3
+    Q, G, mu, nu = 50e3, 80e9, 0.3, 0.3
+    C11, C22, C23, _ = kalker_coefficients_kernel(1.0, nu)
+    eps = np.concatenate(([0.0], np.geomspace(1e-3, 1e3, 241)))
+    h = np.zeros_like(eps)
+    arrs = [np.zeros(1600) for _ in range(6)]
+    for k in range(1, len(eps)):
+        xi = 4.0 * Q * mu * eps[k] / (math.pi * G * a * b * C11)
+        fx, _, _ = fastsim_kernel(a, b, Q, G, C11, C22, C23, mu, 1.0, 0.0, 1.0, 1.0, xi, 0.0, 0.0, 40, 40, *arrs)
+        h[k] = -fx / (mu * Q)
+    h = np.maximum.accumulate(h)  # guard against round-off wiggles at saturation
+    return eps, h
+
+
+_EPS_TAB, _H_TAB = _fastsim_curve()
 
 
 @numba.njit(cache=True)
 def polach_flex_factor_kernel(kA, kS, eps):
-    """FASTSIM flexibility factor k(eps) so that the unreduced creep function at ``k eps``
-    equals Polach's reduced one at ``eps``:
-    ``x/(1+x^2) + atan x = kA eps/(1+(kA eps)^2) + atan(kS eps)``, ``x = k eps``.
+    """FASTSIM flexibility factor k(eps) such that FASTSIM's creep force at Polach's eps,
+    with flexibilities L/k, equals Polach's reduced force:
+    ``h(k eps) = (2/pi)[kA eps/(1+(kA eps)^2) + atan(kS eps)]`` with ``h`` FASTSIM's own
+    normalised creep curve (tabulated at import, :func:`_fastsim_curve`).
 
-    For eps -> 0, k -> (kA + kS)/2, Polach's reduced initial slope (physics.md §4.2).
-    Solved by safeguarded Newton (the left side is increasing, derivative 2/(1+x^2)^2)."""
+    For eps -> 0, k -> (kA + kS)/2, Polach's reduced initial slope (physics.md §4.2); at
+    larger creepage k falls so that FASTSIM follows Polach's slower approach to saturation
+    (the kS < kA branch). Returns (kA + kS)/2 for eps <= 0."""
     k0 = 0.5 * (kA + kS)
     if eps <= 1e-12:
         return k0
     ka_e = kA * eps
-    target = ka_e / (1.0 + ka_e * ka_e) + math.atan(kS * eps)
-    cap = 0.5 * math.pi * (1.0 - 1e-12)
-    if target >= cap:
-        target = cap
-    lo = 0.0
-    hi = 1e300
-    x = k0 * eps
-    for _ in range(100):
-        f = _kalker_curve(x) - target
-        if f > 0.0:
-            hi = x
+    target = (2.0 / math.pi) * (ka_e / (1.0 + ka_e * ka_e) + math.atan(kS * eps))
+    n = len(_H_TAB)
+    if target <= _H_TAB[1]:  # linear range below the first tabulated point
+        x = target * _EPS_TAB[1] / _H_TAB[1]
+        return x / eps
+    if target >= _H_TAB[n - 1]:
+        lo = n - 1
+        while lo > 1 and _H_TAB[lo - 1] >= target:
+            lo -= 1
+        return _EPS_TAB[lo] / eps
+    lo = 1
+    hi = n - 1
+    while hi - lo > 1:  # bisection on the monotone table
+        mid = (lo + hi) // 2
+        if _H_TAB[mid] < target:
+            lo = mid
         else:
-            lo = x
-        dfx = 2.0 / ((1.0 + x * x) ** 2)
-        xn = x - f / dfx
-        if not (lo < xn < hi):
-            xn = 0.5 * (lo + hi) if hi < 1e299 else 2.0 * x + 1.0
-        if abs(xn - x) <= 1e-13 * (1.0 + x):
-            x = xn
-            break
-        x = xn
+            hi = mid
+    f = (target - _H_TAB[lo]) / (_H_TAB[hi] - _H_TAB[lo])
+    x = math.exp(math.log(_EPS_TAB[lo]) + f * (math.log(_EPS_TAB[hi]) - math.log(_EPS_TAB[lo])))
     return x / eps
 
 
