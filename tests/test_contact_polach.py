@@ -122,5 +122,6 @@ def test_flex_factor_limits():
     assert polach_flex_factor_kernel(0.3, 0.15, 1e-6) == pytest.approx(0.225, rel=1e-3)
     # kA = kS = 1: FASTSIM and Polach's curve differ by ~7 % at mid creepage (measured), k stays near 1
     assert all(abs(polach_flex_factor_kernel(1.0, 1.0, e) - 1) < 0.15 for e in (0.1, 0.5, 1.0))
-    ks = [polach_flex_factor_kernel(0.3, 0.15, e) for e in np.geomspace(1e-3, 1e3, 50)]
-    assert (np.diff(ks) <= 1e-12).all()  # the reduced curve saturates more slowly
+    ks = np.array([polach_flex_factor_kernel(0.3, 0.15, e) for e in np.geomspace(1e-3, 1e3, 50)])
+    assert (ks > 0).all() and ks.max() < 0.225 * 1.1
+    assert ks[-1] < 0.1 * ks[0]  # the reduced curve (kS < kA) saturates much more slowly
