@@ -274,9 +274,9 @@ def search_contact_kernel(w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r
 
 @numba.njit(cache=True)
 def min_gap_kernel(w_s0, w_ds, w_dr, w_d1, r_s0, r_ds, r_z, r_d1, r0, u, dz, roll, yaw, dr_extra):
-    """Smallest vertical gap (m, negative = interpenetration) between wheel and rail and the
-    wheel sample index where it occurs (parabola-refined gap; index -1 if no overlap in span).
-    Used for kinematic (just-touching) positions."""
+    """Smallest vertical gap (m, negative = interpenetration) between wheel and rail:
+    ``(parabola-refined gap, wheel sample index, smallest sampled gap)``; index -1 if the
+    rail is nowhere below the wheel. Used for kinematic (just-touching) positions."""
     cg = math.cos(roll)
     sg = math.sin(roll)
     tpsi = math.tan(yaw)
@@ -294,13 +294,14 @@ def min_gap_kernel(w_s0, w_ds, w_dr, w_d1, r_s0, r_ds, r_z, r_d1, r0, u, dz, rol
             gb = g
             ib = i
     if ib < 0:
-        return math.inf, -1
+        return math.inf, -1, math.inf
+    gs = gb
     gm = _gap_at(ib - 1, w_s0, w_ds, w_dr, w_d1, r_s0, r_ds, r_z, r_d1, r0, dr_extra, u, zc, cg, sg, tpsi, cpsi, spsi)
     gp = _gap_at(ib + 1, w_s0, w_ds, w_dr, w_d1, r_s0, r_ds, r_z, r_d1, r0, dr_extra, u, zc, cg, sg, tpsi, cpsi, spsi)
     den = gm - 2.0 * gb + gp
     if den > 0.0 and den < math.inf:
         gb = gb - 0.125 * (gm - gp) ** 2 / den
-    return gb, ib
+    return gb, ib, gs
 
 
 @numba.njit(cache=True)
@@ -370,7 +371,7 @@ def contact_tables(wheel, rail, r0=None) -> ContactTables:
         raise ValueError("the wheel table has no nominal radius r0; pass r0 (m)")
     w = wheel.arrays()
     r = rail.arrays()
-    g, _ = min_gap_kernel(w[0], w[1], w[2], w[3], r[0], r[1], r[2], r[3], r0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    g, _, _ = min_gap_kernel(w[0], w[1], w[2], w[3], r[0], r[1], r[2], r[3], r0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if not math.isfinite(g):
         raise ValueError("wheel and rail profiles do not overlap laterally at u = 0")
     # shift the rail so that the centred wheel just touches at dz = 0
@@ -401,12 +402,12 @@ class TouchPoint(NamedTuple):
 def touch_point(tables: ContactTables, u=0.0, roll=0.0, yaw=0.0) -> TouchPoint:
     """Kinematic contact: lower (or raise) the wheel until it just touches the rail."""
     t = tables
-    g, ib = min_gap_kernel(t.w_s0, t.w_ds, t.w_dr, t.w_d1, t.r_s0, t.r_ds, t.r_z, t.r_d1, t.r0, float(u), 0.0,
+    g, ib, g_sample = min_gap_kernel(t.w_s0, t.w_ds, t.w_dr, t.w_d1, t.r_s0, t.r_ds, t.r_z, t.r_d1, t.r0, float(u), 0.0,
                            float(roll), float(yaw), 0.0)
     if ib < 0:
         raise ValueError(f"no rail below the wheel at u = {u!r} m")
     # 1 µm extra overlap makes the search report the touching patch(es); take the deepest
-    patches = search_contact(tables, u, -g - 1e-6, roll, yaw)
+    patches = search_contact(tables, u, -g_sample - 1e-6, roll, yaw)
     p = max(patches, key=lambda c: c.overlap)
     return TouchPoint(-float(g), p.s_wheel, p.s_rail, p.rolling_radius, p.contact_angle)
 

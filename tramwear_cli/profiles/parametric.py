@@ -216,8 +216,9 @@ class RailShape:
     """Grooved rail running head, Ri60N-like (60R2), laid vertical (tram-data.md §12.1).
 
     - running-surface width 55.83 mm (T13), measured at the gauge level 10 mm below the top;
-    - crown radius 300 mm (T18, low authority), its apex ``taper*R`` field-side of the
-      nominal contact point so that the 1:20 cone touches the centred rail at ``s = 0``;
+    - crown radius 300 mm (T18, low authority), its apex ``R sin(atan(1/20))`` = 14.98 mm
+      field-side of the nominal contact point so that the 1:20 cone touches the centred
+      rail at ``s = 0`` (contact angle atan(1/20) there);
     - gauge-corner radius 13 mm (assumption, §12.1), gauge flank 75° (assumption, below the
       78° of T21 and steeper than the 70° flange so that flange contact sits on the corner);
     - gauge face 10 mm below the top at ``s = TRACK_GAUGE/2 - L_c`` (T1, T2);
@@ -227,7 +228,7 @@ class RailShape:
 
     name: str = "ri60n"
     crown_radius: float = 0.300
-    crown_apex_offset: float = 0.300 / 20.0
+    crown_apex_offset: float = 0.300 * (1.0 / 20.0) / math.sqrt(1.0 + (1.0 / 20.0) ** 2)
     gauge_corner_radius: float = 0.013
     gauge_flank_angle_deg: float = 75.0
     running_width: float = 0.05583

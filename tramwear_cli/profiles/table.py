@@ -16,8 +16,10 @@ DEFAULT_STEP_M = 0.0001
 """Grid step of the tables (0.1 mm): ~60 samples across a 6 mm tread patch, ~5 across the
 narrowest (1 mm) flange patches; the contact search refines the deepest point between samples."""
 
-DEFAULT_SMOOTHING_M = 0.0003
-"""Gaussian smoothing width (standard deviation, m) applied to profiles read from files."""
+DEFAULT_SMOOTHING_M = 0.0001
+"""Gaussian smoothing width (standard deviation, m) applied to profiles read from files.
+It biases steep curved parts by about sigma^2/2 * z'' (vertical): ~7 µm in a 10 mm flange
+root at 0.1 mm; raise it for noisy measurements (curvature noise falls as sigma^-2.5)."""
 
 
 @dataclass(frozen=True, eq=False)
