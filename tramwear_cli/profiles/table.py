@@ -87,9 +87,9 @@ def grid(s_lo: float, s_hi: float, ds: float) -> tuple[float, int]:
 def table_from_points(s, v, *, kind, name, ds=DEFAULT_STEP_M, smoothing=DEFAULT_SMOOTHING_M,
                       source="", r0=float("nan")) -> ProfileTable:
     """Sample measured points (s, v in m, s increasing) on a uniform grid, smoothed with a
-    Gaussian of standard deviation ``smoothing`` (m); derivatives are those of the smoothed
-    curve (Gaussian-derivative filters). Within ~3·smoothing of the ends the derivatives are
-    less accurate (nearest-value padding)."""
+    Gaussian of standard deviation ``smoothing`` (m); derivatives are central differences of
+    the smoothed curve. Within ~3·smoothing of the ends the values are less accurate
+    (nearest-value padding)."""
     from scipy.ndimage import gaussian_filter1d
 
     s = np.asarray(s, dtype=float)
@@ -98,12 +98,9 @@ def table_from_points(s, v, *, kind, name, ds=DEFAULT_STEP_M, smoothing=DEFAULT_
     sg = s0 + ds * np.arange(n)
     vg = np.interp(sg, s, v)
     sigma = smoothing / ds
-    if sigma > 0.0:
-        val = gaussian_filter1d(vg, sigma, order=0, mode="nearest")
-        d1 = gaussian_filter1d(vg, sigma, order=1, mode="nearest") / ds
-        d2 = gaussian_filter1d(vg, sigma, order=2, mode="nearest") / ds**2
-    else:
-        val = vg
-        d1 = np.gradient(vg, ds)
-        d2 = np.gradient(d1, ds)
+    val = gaussian_filter1d(vg, sigma, order=0, mode="nearest") if sigma > 0.0 else vg
+    # derivatives of the smoothed curve by central differences (exact for lines, unlike the
+    # truncated Gaussian-derivative kernels)
+    d1 = np.gradient(val, ds)
+    d2 = np.gradient(d1, ds)
     return ProfileTable(name, kind, s0, ds, val, d1, d2, source, r0, np.column_stack([s, v]))
