@@ -159,13 +159,14 @@ def growth_modes(H: np.ndarray) -> list[GrowthMode]:
 COUPLED_COLUMNS = [
     "case_id", "wheelset", "wheel", "coupled_wheel", "order", "speed_mps", "rolling_radius_m", "frequency_hz",
     "own_tendency", "cross_ratio", "in_phase_tendency", "anti_phase_tendency", "worst_tendency",
-    "worst_psi_deg", "mode_tendency", "mode_amplitude", "mode_phase_deg", "status", "reason",
+    "worst_psi_deg", "mode_tendency", "mode_amplitude", "mode_phase_deg", "second_mode_tendency", "status",
+    "reason",
 ]
 """Columns of :func:`coupled_etc_table`. ``own_tendency`` = −Re H_ii (the uncoupled ETC);
 ``cross_ratio`` = |H_ij| / |H_ii|; ``in_phase``/``anti_phase`` = E at ψ = 0 / 180°;
 ``worst`` = max over ψ and its ψ; ``mode_*`` = the fastest-growing coupled pattern (E on
 both wheels, this wheel's relative amplitude and its phase relative to the pair's first
-wheel)."""
+wheel); ``second_mode_tendency`` = E of the other coupled pattern."""
 
 
 def coupled_etc_table(rows: pd.DataFrame, *, wheelsets: dict[str, tuple[str, str]] | None = None,
@@ -213,7 +214,7 @@ def _pair_rows(rows: pd.DataFrame, case_id: str, wheelset: str, pair: tuple[str,
     in_phase = tendency_with_phase(H, 0.0)
     anti_phase = tendency_with_phase(H, math.pi)
     worst, worst_psi = worst_case_tendency(H)
-    mode = growth_modes(H)[0]
+    mode, second = growth_modes(H)
     for i, b in enumerate(base):
         j = 1 - i
         b.update(
@@ -222,6 +223,7 @@ def _pair_rows(rows: pd.DataFrame, case_id: str, wheelset: str, pair: tuple[str,
             in_phase_tendency=float(in_phase[i]), anti_phase_tendency=float(anti_phase[i]),
             worst_tendency=float(worst[i]), worst_psi_deg=float(worst_psi[i]),
             mode_tendency=mode.evolution_tendency, mode_amplitude=float(mode.amplitudes[i]),
-            mode_phase_deg=float(mode.phases_deg[i]), status="ok", reason="",
+            mode_phase_deg=float(mode.phases_deg[i]), second_mode_tendency=second.evolution_tendency,
+            status="ok", reason="",
         )
     return base

@@ -1,0 +1,397 @@
+"""Build the report of one or more result stores: ``report.html`` (self-contained) and
+``report.md`` with its figures in ``figures/``.
+
+    from tramwear_cli.report import build_report
+    result = build_report(["results/flexibility", "results/speed"], "results/report")
+
+Per study (store): the cases, the run's status, the ETC figure of the sweep with joint
+normalisation, the distinctive growing orders per wheel with the natural modes near them,
+the contact situation of each case, the speed × order heat map when the study sweeps the
+speed, and the coupled (solid-axle) ETC when both wheels of a wheelset were excited in a
+solid-axle case. ``compare`` adds figures that put several studies on one joint scale.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections import Counter
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Iterable, Sequence
+
+import pandas as pd
+
+import tramwear_cli
+from tramwear_cli.etc.coupled import coupled_etc_table
+from tramwear_cli.report import contact as contact_mod
+from tramwear_cli.report.figures import coupled_figure, etc_figure, figure_png, speed_heatmap_figure
+from tramwear_cli.report.modes import case_modes, modes_near
+from tramwear_cli.report.peaks import distinctive_peaks
+from tramwear_cli.report.render import Block, Heading, Image, Table, Text, to_html, to_markdown
+from tramwear_cli.report.study import Study, find_studies
+from tramwear_cli.study.store import StoreError
+
+DEFAULT_OUT = Path("results") / "report"
+HEATMAP_MIN_SPEEDS = 3
+
+
+@dataclass
+class ReportResult:
+    html_path: Path
+    markdown_path: Path
+    figures: list[Path] = field(default_factory=list)
+    studies: list[str] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
+
+
+def build_report(paths: Iterable[Path | str], out_dir: Path | str = DEFAULT_OUT, *,
+                 compare: Sequence[Sequence[str]] = (), title: str = "tramwear report") -> ReportResult:
+    """Write the report of the stores in ``paths`` (stores or folders of stores) to ``out_dir``.
+
+    ``compare``: groups of scenario names drawn together in one jointly normalised figure
+    (e.g. ``[("radius", "radius_straight")]``). Raises ``StoreError`` for a path that is not
+    a store and ``ValueError`` for a compare group naming a scenario not loaded.
+    """
+    studies = find_studies([Path(p) for p in paths])
+    if not studies:
+        raise StoreError("no result stores given")
+    by_name = {s.name: s for s in studies}
+    for group in compare:
+        missing = [n for n in group if n not in by_name]
+        if missing:
+            raise ValueError(f"--compare {','.join(group)}: no loaded store holds scenario "
+                             f"{', '.join(missing)}; loaded: {', '.join(by_name)}")
+    out_dir = Path(out_dir)
+    figures_dir = out_dir / "figures"
+    figures_dir.mkdir(parents=True, exist_ok=True)
+    result = ReportResult(out_dir / "report.html", out_dir / "report.md", studies=[s.name for s in studies])
+
+    blocks: list[Block] = [Text(
+        f"Generated {datetime.now(timezone.utc).isoformat(timespec='seconds')} by tramwear "
+        f"{tramwear_cli.__version__} from {len(studies)} result store(s): "
+        + ", ".join(f"{s.name} ({s.store.root})" for s in studies) + "."),
+        *_reading_notes()]
+    for study in studies:
+        blocks += _study_section(study, result)
+    for group in compare:
+        blocks += _compare_section([by_name[n] for n in group], result)
+
+    for block in blocks:
+        if isinstance(block, Image):
+            path = figures_dir / block.filename
+            path.write_bytes(block.png)
+            result.figures.append(path)
+    _atomic_write(result.html_path, to_html(title, blocks))
+    _atomic_write(result.markdown_path, to_markdown(title, blocks))
+    return result
+
+
+def _atomic_write(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    tmp.replace(path)
+
+
+def _reading_notes() -> list[Block]:
+    return [Text(
+        "How to read: E is the evolution tendency per wheel revolution, E = −Re(Ŵ/Â) (DESIGN.md §2): "
+        "E > 0 means the OOR order grows, E < 0 that it fades. The excitation frequency of order θ is "
+        "f = vθ/(2πr) and its wavelength λ = 2πr/θ. ETC figures normalise E jointly over every curve of a "
+        "figure (largest |E| = 1), so amplitudes compare across the sweep; tables give E un-normalised and "
+        "jointly normalised. Filled triangles mark positive peaks, hollow ones peaks at the end of the "
+        "simulated orders (the true maximum may lie outside). A peak that stays at one frequency when the "
+        "speed changes points to a structural resonance; the natural modes listed near each peak are those "
+        "of the case's linearised model (tramwear modes) within max(10 % of f, one order step).", note=True)]
+
+
+def _slug(text: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", text).strip("_") or "study"
+
+
+# ---------------------------------------------------------------------------------------------
+# one study
+
+
+def _study_section(study: Study, result: ReportResult) -> list[Block]:
+    slug = _slug(study.name)
+    blocks: list[Block] = [Heading(2, f"Study {study.name}", anchor=slug)]
+    if study.description:
+        blocks.append(Text(study.description))
+    blocks.append(Text(_run_summary(study), note=True))
+    blocks.append(_cases_table(study))
+    failed = _failed_table(study)
+    if failed is not None:
+        blocks.append(failed)
+    ok = study.etc[study.etc["status"] == "ok"]
+    if ok.empty:
+        blocks.append(Text("No successful work units: no ETC to show."))
+        result.warnings.append(f"{study.name}: no successful units")
+        return blocks
+
+    blocks.append(Heading(3, "Evolution tendency curves"))
+    legend = ", ".join(study.parameters) if study.parameters else "case"
+    fig = etc_figure(study.etc, title=f"{study.name}: ETC, joint normalisation", legend_title=legend)
+    scale = float(ok["evolution_tendency"].abs().max())
+    blocks.append(Image(figure_png(fig), f"{slug}_etc.png",
+                        f"ETC of {study.name}, one panel per excited wheel; E divided by max|E| = {scale:.3g} per "
+                        "revolution over all curves of the figure (joint normalisation)."))
+
+    blocks.append(Heading(3, "Distinctive growing orders"))
+    peaks = distinctive_peaks(study.etc, study.case_dicts)
+    blocks.append(_peaks_table(peaks, study))
+
+    blocks.append(Heading(3, "Contact situation"))
+    blocks += _contact_blocks(study)
+
+    if _is_speed_study(study):
+        blocks.append(Heading(3, "Speed map"))
+        lines = _mode_lines(study, peaks)
+        fig = speed_heatmap_figure(study.etc, title=f"{study.name}: E over speed and order", mode_lines=lines)
+        blocks.append(Image(figure_png(fig), f"{slug}_speed_map.png",
+                            "E over speed and OOR order, jointly normalised over the map (red: growth, blue: decay, "
+                            "grey: no result). Black curves: constant excitation frequency θ = 2πrf/v of the natural "
+                            "modes named in the legend."))
+
+    blocks += _coupled_blocks(study, slug)
+    return blocks
+
+
+def _run_summary(study: Study) -> str:
+    m = study.manifest
+    units = m.get("units", {})
+    parts = [f"Store {study.store.root}", f"status {m.get('status', 'unknown')}"]
+    if units:
+        parts.append(f"units {units.get('ok', '?')} ok / {units.get('failed', '?')} failed / "
+                     f"{units.get('pending', '?')} pending of {units.get('total', '?')}")
+    if m.get("wall_time_s") is not None:
+        parts.append(f"wall time of the last run {m['wall_time_s']:.0f} s on {m.get('jobs', '?')} worker(s)")
+    if m.get("started_utc"):
+        parts.append(f"started {m['started_utc']}, finished {m.get('finished_utc') or '–'}")
+    if m.get("overrides"):
+        parts.append("overrides: " + "; ".join(m["overrides"]))
+    if m.get("scenario_hash"):
+        parts.append(f"scenario hash {m['scenario_hash'][:12]}")
+    return ". ".join(parts) + "."
+
+
+def _cases_table(study: Study) -> Table:
+    rows = []
+    for case_id, case, label in zip(study.cases["case_id"], study.cases["case"], study.cases["label"]):
+        radius = case["track"]["curve_radius_m"]
+        orders = case["excitation"]["orders"]
+        rows.append([
+            label, case_id, "straight" if radius is None else f"R = {radius:g} m",
+            f"{case['operation']['speed_mps'] * 3.6:.1f}",
+            case["vehicle"]["flexibility"], case["vehicle"]["wheelset"], f"{case['vehicle']['axle_stiffness_factor']:g}",
+            case["contact"]["friction"], Path(str(case["contact"]["wheel_profile"])).name,
+            ", ".join(case["excitation"]["wheels"]), _orders_text(orders),
+            f"dt {case['solver']['time_step_s']:g} s, {case['solver']['revolutions']} rev.",
+        ])
+    return Table(["case", "id", "track", "v (km/h)", "config.", "wheelset", "c_eff", "friction", "wheel profile",
+                  "excited wheels", "orders", "solver"], rows, caption="Cases")
+
+
+def _orders_text(orders: list[int]) -> str:
+    from tramwear_cli.scenario import format_orders
+
+    return format_orders(orders)
+
+
+def _failed_table(study: Study) -> Table | None:
+    failed = study.etc[study.etc["status"] != "ok"]
+    if failed.empty:
+        return None
+    counts = Counter((r.label, r.wheel, r.reason.splitlines()[0] if r.reason else "") for r in failed.itertuples())
+    rows = []
+    for (label, wheel, reason), n in counts.items():
+        orders = failed[(failed["label"] == label) & (failed["wheel"] == wheel)]["order"]
+        rows.append([label, wheel, str(n), _orders_text(sorted(int(o) for o in orders)), reason])
+    return Table(["case", "excited wheel", "failed units", "orders", "reason"], rows,
+                 caption="Failed work units (not in the curves)")
+
+
+def _fmt(value: float, spec: str) -> str:
+    return "–" if value is None or (isinstance(value, float) and not math.isfinite(value)) else format(value, spec)
+
+
+def _peaks_table(peaks: pd.DataFrame, study: Study) -> Block:
+    if peaks.empty:
+        return Text("No growing orders (E > 0) in any curve.")
+    rows = [[p.label, p.wheel, f"{p.order}{' (edge)' if p.at_edge else ''}", _fmt(p.frequency_hz, ".1f"),
+             _fmt(p.wavelength_mm, ".0f"), _fmt(p.evolution_tendency, ".3e"), _fmt(p.etc_normalized, ".2f"),
+             p.modes_near] for p in peaks.itertuples()]
+    return Table(["case", "wheel", "order θ", "f (Hz)", "λ (mm)", "E per rev.", "E / max|E| (joint)",
+                  "natural modes near f"], rows,
+                 caption=f"Positive peaks with E ≥ 10 % of the curve's max|E|, largest first (at most 5 per curve)")
+
+
+def _contact_blocks(study: Study) -> list[Block]:
+    stats = contact_mod.wheel_statistics(study.rows)
+    rows, patch_rows, missing = [], [], 0
+    for case_id, label in zip(study.cases["case_id"], study.cases["label"]):
+        patches = contact_mod.settled_patches(study.store.settled_path(case_id), case_id)
+        missing += patches is None
+        if patches is not None:
+            for p in patches.itertuples():
+                patch_rows.append([label, p.wheel, str(p.patch), p.region, f"{p.contact_angle_deg:.1f}",
+                                   f"{p.s_wheel_mm:+.1f}", f"{p.s_rail_mm:+.1f}", f"{p.normal_force_n / 1e3:.1f}",
+                                   f"{p.semi_axis_a_mm:.1f} × {p.semi_axis_b_mm:.1f}", f"{p.max_pressure_mpa:.0f}",
+                                   f"{p.creepage_x:+.2e}", f"{p.creepage_y:+.2e}", f"{p.spin_1pm:+.3f}"])
+        for s in stats[stats["case_id"] == case_id].itertuples():
+            rows.append([label, s.wheel, contact_mod.describe_wheel(patches, s.wheel),
+                         f"{s.patches_mean:.2f} / {s.patches_max:.0f}",
+                         f"{s.normal_force_mean_n / 1e3:.1f} ({s.normal_force_min_n / 1e3:.1f}–{s.normal_force_max_n / 1e3:.1f})",
+                         f"{s.creepage_x_mean:+.2e}", f"{s.creepage_y_mean:+.2e}", f"{s.spin_mean_1pm:+.3f}",
+                         s.source])
+    blocks: list[Block] = [Table(
+        ["case", "wheel", "settled state: patches (region, contact angle, s on the wheel, N)",
+         "patches mean / max in runs", "N (kN) mean (min–max)", "ξx", "ξy", "spin (1/m)", "statistics from"],
+        rows, caption="Contact per wheel")]
+    blocks.append(Text(
+        "s is the lateral position on the wheel profile from the tape circle, + towards the field side "
+        "(the flange lies at negative s; docs/conventions.md §1). Regions by contact angle δ: tread δ < 10°, "
+        "flange root 10–45°, flange ≥ 45°. Run statistics are medians over the recording windows of the runs "
+        "(force-weighted mean creepages), from the runs in which the wheel carries no OOR itself when there are any.",
+        note=True))
+    if patch_rows:
+        blocks.append(Table(["case", "wheel", "patch", "region", "δ (°)", "s wheel (mm)", "s rail (mm)", "N (kN)",
+                             "a × b (mm)", "p0 (MPa)", "ξx", "ξy", "spin (1/m)"], patch_rows,
+                            caption="Settled contact patches (before the OOR is switched on)"))
+    if missing:
+        blocks.append(Text(f"{missing} case(s) have no settled-state patch record in the store.", note=True))
+    return blocks
+
+
+def _is_speed_study(study: Study) -> bool:
+    speeds = set(round(v, 6) for v in study.cases["speed_mps"])
+    return (bool(study.parameters) and all(p.startswith("operation.") for p in study.parameters)
+            and len(speeds) >= HEATMAP_MIN_SPEEDS)
+
+
+def _mode_lines(study: Study, peaks: pd.DataFrame, limit: int = 4) -> list[tuple[float, str]]:
+    """Natural modes to draw on the speed map: those nearest to the strongest peaks (each
+    peak's own case), then the axle-bridge component modes, at most ``limit``."""
+    lines: dict[str, tuple[float, str]] = {}
+    cases = study.case_dicts
+    ranked = peaks.sort_values("etc_normalized", ascending=False) if not peaks.empty else peaks
+    for p in ranked.itertuples():
+        case = cases[p.case_id]
+        row = study.etc[(study.etc["case_id"] == p.case_id) & (study.etc["wheel"] == p.wheel)].iloc[0]
+        step = float(row["speed_mps"]) / (2 * math.pi * float(row["rolling_radius_m"]))
+        near = modes_near(case_modes(case), p.frequency_hz, step, limit=1)
+        if near:
+            m = near[0]
+            lines.setdefault(m.name, (m.frequency_hz, m.name))
+        if len(lines) >= limit - 1:
+            break
+    first = cases[study.cases["case_id"].iloc[0]]
+    for m in case_modes(first):
+        if m.name == "axle bridge component mode" and len(lines) < limit:
+            lines.setdefault(f"bridge {m.frequency_hz:.0f}", (m.frequency_hz, "axle bridge bending"))
+    return sorted(lines.values())
+
+
+def _coupled_blocks(study: Study, slug: str) -> list[Block]:
+    solid = [cid for cid, case in study.case_dicts.items() if case["vehicle"]["wheelset"] == "solid"]
+    if not solid or study.rows.empty:
+        return []
+    coupled = coupled_etc_table(study.rows[study.rows["case_id"].isin(solid)])
+    blocks: list[Block] = [Heading(3, "Solid axle: ETC with the coupled wheel's OOR")]
+    if coupled.empty:
+        blocks.append(Text("The solid-axle case(s) did not excite both wheels of a wheelset, so the wear transfer "
+                           "between the coupled wheels is not available; the curves above use each wheel's own OOR "
+                           "only. Excite both wheels of a wheelset (excitation.wheels) to get it."))
+        return blocks
+    blocks.append(Text(
+        "With a solid axle the two wheels of a wheelset turn together, so the phase between their OOR is fixed and "
+        "a wheel's wear includes the wear caused by the coupled wheel's OOR (DESIGN.md §2). From the runs, "
+        "H[i, j] = Ŵ_i/Â_j per order (wear on wheel i per revolution for OOR on wheel j; both wheels' material "
+        "angles start together and stay locked). Readings: own OOR only (−Re H_ii, the curve above); the same "
+        "polygon on both wheels in phase, E_i = −Re(H_ii + H_ij); the worst case over the relative phase ψ for "
+        "equal amplitudes, −Re H_ii + |H_ij|; and the fastest coupled growth mode, E = −Re λ_max of H, the OOR "
+        "pattern (relative amplitude and phase between the wheels) that repeated revolutions select "
+        "(tramwear_cli.etc.coupled)."))
+    irw_ids = [cid for cid, case in study.case_dicts.items() if case["vehicle"]["wheelset"] == "irw"]
+    irw = study.etc[study.etc["case_id"] == irw_ids[0]] if irw_ids else None
+    for case_id in solid:
+        part = coupled[coupled["case_id"] == case_id]
+        if part.empty:
+            continue
+        label = study.label(case_id)
+        fig = coupled_figure(part, title=f"{study.name}, {label}: coupled ETC (un-normalised)", irw=irw)
+        blocks.append(Image(figure_png(fig), f"{slug}_{case_id}_coupled.png",
+                            f"Coupled ETC of {label} (E per revolution, not normalised)."))
+        blocks.append(_coupled_peaks_table(part, study, label))
+    return blocks
+
+
+def _mode_shape(amp_a: float, amp_b: float, phase_b_deg: float) -> str:
+    """``1.00 : 0.46, +12°``; the phase only when both wheels take part (both ≥ 5 %)."""
+    text = f"{amp_a:.2f} : {amp_b:.2f}"
+    if min(amp_a, amp_b) >= 0.05:
+        text += f", {phase_b_deg:+.0f}°"
+    else:
+        text += " (one wheel alone)"
+    return text
+
+
+def _coupled_peaks_table(coupled: pd.DataFrame, study: Study, label: str) -> Block:
+    """Peaks of the fastest coupled mode per wheelset (over its first wheel's frequency), with
+    the pattern (relative amplitude and phase of the two wheels' OOR) and the per-wheel readings."""
+    ok = coupled[coupled["status"] == "ok"]
+    rows = []
+    for name, part in ok.groupby("wheelset", sort=False):
+        first, second = part["wheel"].iloc[0], part["coupled_wheel"].iloc[0]
+        frame = part[part["wheel"] == first].rename(columns={"mode_tendency": "evolution_tendency"}).copy()
+        frame["scenario"], frame["label"] = study.name, label
+        frame["etc_normalized"] = math.nan
+        peaks = distinctive_peaks(frame, study.case_dicts)
+        by = part.set_index(["wheel", "order"])
+        for p in peaks.itertuples():
+            a, b = by.loc[(first, p.order)], by.loc[(second, p.order)]
+            rows.append([name, f"{p.order}{' (edge)' if p.at_edge else ''}", _fmt(p.frequency_hz, ".1f"),
+                         _fmt(p.wavelength_mm, ".0f"), _fmt(p.evolution_tendency, ".3e"),
+                         _mode_shape(a["mode_amplitude"], b["mode_amplitude"], b["mode_phase_deg"]),
+                         f"{_fmt(a['own_tendency'], '.2e')} / {_fmt(b['own_tendency'], '.2e')}",
+                         f"{_fmt(a['in_phase_tendency'], '.2e')} / {_fmt(b['in_phase_tendency'], '.2e')}",
+                         f"{_fmt(a['worst_tendency'], '.2e')} / {_fmt(b['worst_tendency'], '.2e')}",
+                         f"{_fmt(a['cross_ratio'], '.2f')} / {_fmt(b['cross_ratio'], '.2f')}", p.modes_near])
+    if not rows:
+        return Text(f"{label}: no growing coupled mode (E > 0) at any order.")
+    return Table(["wheelset", "order θ", "f (Hz)", "λ (mm)", "E fastest mode",
+                  "mode shape |OOR| outer : inner, phase inner − outer", "E own OOR (outer / inner)",
+                  "E in phase (outer / inner)", "E worst ψ (outer / inner)", "|H_ij|/|H_ii| (outer / inner)",
+                  "natural modes near f"], rows,
+                 caption=f"{label}: peaks of the fastest coupled growth mode per wheelset")
+
+
+# ---------------------------------------------------------------------------------------------
+# comparisons across studies
+
+
+def _compare_section(studies: list[Study], result: ReportResult) -> list[Block]:
+    names = " + ".join(s.name for s in studies)
+    slug = "compare_" + _slug("_".join(s.name for s in studies))
+    frames = []
+    for s in studies:
+        etc = s.etc.copy()
+        etc["label"] = [f"{s.name}: {lab}" if lab != s.name else s.name for lab in etc["label"]]
+        frames.append(etc)
+    etc = pd.concat(frames, ignore_index=True)
+    ok = etc[etc["status"] == "ok"]
+    blocks: list[Block] = [Heading(2, f"Comparison {names}", anchor=slug)]
+    if ok.empty:
+        return blocks + [Text("No successful units in these studies.")]
+    scale = float(ok["evolution_tendency"].abs().max())
+    etc["etc_normalized"] = etc["evolution_tendency"] / scale
+    fig = etc_figure(etc, title=f"{names}: ETC, joint normalisation", legend_title="case")
+    blocks.append(Image(figure_png(fig), f"{slug}_etc.png",
+                        f"ETCs of {names} on one scale: E / max|E| with max|E| = {scale:.3g} per revolution over all "
+                        "curves."))
+    cases = {}
+    for s in studies:
+        cases.update(s.case_dicts)
+    blocks.append(_peaks_table(distinctive_peaks(etc, cases), studies[0]))
+    return blocks

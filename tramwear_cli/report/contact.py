@@ -1,0 +1,110 @@
+"""The contact situation of each case: patches per wheel and where they sit on the profile.
+
+Two sources, both written by ``tramwear run``:
+
+- the unit rows' contact statistics over the recording window (``patches_mean``,
+  ``patches_max``, ``normal_force_*_n``, force-weighted mean creepages and spin), taken from
+  the runs in which the wheel carries no OOR of its own or, failing that, from its own runs;
+  the OOR is 1 µm, so these differ from the settled state only by the small dynamic response;
+- the settled state ``settled/<case_id>.npz`` (``patches``: per wheel and patch the record of
+  ``tramwear_cli.simulation.layout`` ``K_*``), which gives each patch's lateral position on
+  the wheel and rail profiles (docs/conventions.md §1: ``s`` + towards the field side, the
+  flange at negative ``s``), its contact angle, normal force and semi-axes.
+
+Each patch is named by its contact angle δ (docs/conventions.md §1), a reading aid rather
+than a geometric definition: ``tread`` for δ < 10° (the 1:20 tread has δ ≈ 3°),
+``flange root`` for 10° ≤ δ < 45° (the fillet between tread and flange), ``flange`` for
+δ ≥ 45° (the flank, 70° nominal flange angle, tram-data.md §12.2).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from tramwear_cli.scenario.values import WHEEL_NAMES
+from tramwear_cli.simulation import layout as L
+
+TREAD_MAX_DEG = 10.0
+FLANGE_MIN_DEG = 45.0
+
+WHEEL_COLUMNS = ["case_id", "wheel", "patches_mean", "patches_max", "normal_force_mean_n",
+                 "normal_force_min_n", "normal_force_max_n", "creepage_x_mean", "creepage_y_mean",
+                 "spin_mean_1pm", "source"]
+PATCH_COLUMNS = ["case_id", "wheel", "patch", "region", "contact_angle_deg", "s_wheel_mm", "s_rail_mm",
+                 "normal_force_n", "semi_axis_a_mm", "semi_axis_b_mm", "max_pressure_mpa",
+                 "creepage_x", "creepage_y", "spin_1pm"]
+
+
+def contact_region(contact_angle_rad: float) -> str:
+    """``tread``, ``flange root`` or ``flange`` from the contact angle (module docstring)."""
+    deg = math.degrees(abs(contact_angle_rad))
+    if deg < TREAD_MAX_DEG:
+        return "tread"
+    return "flange root" if deg < FLANGE_MIN_DEG else "flange"
+
+
+def wheel_statistics(rows: pd.DataFrame) -> pd.DataFrame:
+    """Contact statistics per case and wheel from the unit rows (module docstring): the
+    median over the ok runs in which the wheel is not excited (``source = "passive runs"``),
+    else over its own runs (``"own runs"``). Columns :data:`WHEEL_COLUMNS`."""
+    out = []
+    if rows.empty:
+        return pd.DataFrame(columns=WHEEL_COLUMNS)
+    ok = rows[rows["status"] == "ok"]
+    stats = [c for c in WHEEL_COLUMNS if c not in ("case_id", "wheel", "source")]
+    for (case_id, wheel), part in ok.groupby(["case_id", "wheel"], sort=False):
+        passive = part[part["excited_wheel"] != wheel]
+        use, source = (passive, "passive runs") if len(passive) else (part, "own runs")
+        row = {"case_id": case_id, "wheel": wheel, "source": source}
+        for c in stats:
+            values = use[c].astype(float)
+            row[c] = float(values.max() if c.endswith("_max") else values.min() if c.endswith("_min")
+                           else values.median())
+        out.append(row)
+    frame = pd.DataFrame(out, columns=WHEEL_COLUMNS)
+    rank = {w: i for i, w in enumerate(WHEEL_NAMES)}
+    return frame.sort_values("wheel", key=lambda s: s.map(rank), kind="stable").reset_index(drop=True)
+
+
+def settled_patches(path, case_id: str) -> pd.DataFrame | None:
+    """Patches of the settled state of a case (columns :data:`PATCH_COLUMNS`, SI converted to
+    mm, MPa and degrees), or None when the file is absent or holds no patch record (e.g. a
+    store written by a work module that keeps only the baseline)."""
+    try:
+        with np.load(path) as data:
+            if "patches" not in data.files or "n_patches" not in data.files:
+                return None
+            patches, n_patches = data["patches"], data["n_patches"]
+    except (FileNotFoundError, OSError, ValueError):
+        return None
+    out = []
+    for w, wheel in enumerate(WHEEL_NAMES[: patches.shape[0]]):
+        for k in range(int(n_patches[w])):
+            r = patches[w, k]
+            out.append({
+                "case_id": case_id, "wheel": wheel, "patch": k + 1,
+                "region": contact_region(r[L.K_DELTA]),
+                "contact_angle_deg": math.degrees(r[L.K_DELTA]),
+                "s_wheel_mm": 1e3 * r[L.K_S_WHEEL], "s_rail_mm": 1e3 * r[L.K_S_RAIL],
+                "normal_force_n": r[L.K_NORMAL], "semi_axis_a_mm": 1e3 * r[L.K_A],
+                "semi_axis_b_mm": 1e3 * r[L.K_B], "max_pressure_mpa": 1e-6 * r[L.K_PRESSURE],
+                "creepage_x": r[L.K_XI_X], "creepage_y": r[L.K_XI_Y], "spin_1pm": r[L.K_PHI],
+            })
+    return pd.DataFrame(out, columns=PATCH_COLUMNS)
+
+
+def describe_wheel(patches: pd.DataFrame | None, wheel: str) -> str:
+    """One line per wheel for the summary, e.g. ``2 patches: flange (69°, s = -38 mm,
+    28.7 kN) + tread (2°, s = -2 mm, 33.9 kN)``; ``no contact`` or ``not recorded``."""
+    if patches is None:
+        return "settled state not recorded"
+    part = patches[patches["wheel"] == wheel]
+    if part.empty:
+        return "no contact"
+    items = [f"{r.region} ({r.contact_angle_deg:.0f}°, s = {r.s_wheel_mm:+.0f} mm, {r.normal_force_n / 1e3:.1f} kN)"
+             for r in part.sort_values("s_wheel_mm").itertuples()]
+    n = len(items)
+    return f"{n} patch{'es' if n > 1 else ''}: " + " + ".join(items)

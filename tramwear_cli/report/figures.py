@@ -1,0 +1,168 @@
+"""Figures of the report: ETCs of a sweep (joint normalisation), the speed × order heat map
+and the coupled (solid-axle) ETC. Each function returns a matplotlib Figure (not kept in
+pyplot's state); :func:`figure_png` renders it for embedding."""
+
+from __future__ import annotations
+
+import io
+import math
+from typing import Sequence
+
+import matplotlib
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+
+from tramwear_cli.etc import plot_etc
+from tramwear_cli.etc.plot import WHEEL_ORDER
+
+DPI = 110
+"""Resolution of the embedded PNGs (a 7 in wide figure is 770 px: sharp in a browser,
+small enough to embed several dozen)."""
+
+
+def figure_png(fig: Figure, dpi: int = DPI) -> bytes:
+    """PNG bytes of a figure (tight bounding box)."""
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight")
+    return buffer.getvalue()
+
+
+def etc_figure(etc: pd.DataFrame, *, title: str, legend_title: str) -> Figure:
+    """ETC curves of one sweep (or of several compared studies), one panel per wheel, E over
+    frequency, jointly normalised over every curve of the figure (DESIGN.md §2 step 5) so
+    that the amplitudes compare across the sweep; curves labelled by ``label``."""
+    ok = etc[etc["status"] == "ok"]
+    wheels = [w for w in WHEEL_ORDER if w in set(ok["wheel"])]
+    width = 3.6 * min(len(wheels), 2)
+    height = 3.1 * math.ceil(len(wheels) / 2)
+    fig = Figure(figsize=(width, height + 0.6), layout="constrained")
+    axes = fig.subplots(math.ceil(len(wheels) / 2), min(len(wheels), 2), sharey=True, squeeze=False).ravel()
+    for ax in axes[len(wheels):]:
+        ax.set_visible(False)
+    plot_etc(ok, curve_by=["label"], wheels=wheels, normalization="joint", legend_title=legend_title,
+             title=title, axes=list(axes[: len(wheels)]))
+    return fig
+
+
+def speed_heatmap_figure(etc: pd.DataFrame, *, title: str, mode_lines: Sequence[tuple[float, str]] = ()) -> Figure:
+    """Heat map of E over speed (km/h, y) and OOR order (x), one panel per wheel.
+
+    Colours: E jointly normalised over the whole map (max |E| = 1), diverging colour map
+    centred at zero (red = growth, blue = decay, white = neutral); missing cells (failed
+    units) stay grey. ``mode_lines`` (frequency Hz, name) are drawn as the curves of constant
+    excitation frequency θ = 2π r f / v (physics.md §6.1) with the wheel's mean rolling
+    radius r: a growth band along such a curve is a structural resonance.
+    """
+    ok = etc[etc["status"] == "ok"].copy()
+    scale = float(np.nanmax(np.abs(ok["evolution_tendency"].to_numpy(float)))) if len(ok) else 1.0
+    scale = scale if scale > 0 else 1.0
+    wheels = [w for w in WHEEL_ORDER if w in set(etc["wheel"])]
+    orders = np.array(sorted(set(etc["order"])), dtype=float)
+    speeds = np.array(sorted(set(np.round(etc["speed_mps"].to_numpy(float) * 3.6, 6))), dtype=float)
+    fig = Figure(figsize=(3.9 * len(wheels) + 0.8, 3.4), layout="constrained")
+    axes = fig.subplots(1, len(wheels), sharey=True, squeeze=False)[0]
+    cmap = matplotlib.colormaps["RdBu_r"].copy()
+    cmap.set_bad("0.8")
+    mesh = None
+    for ax, wheel in zip(axes, wheels):
+        grid = np.full((speeds.size, orders.size), np.nan)
+        part = ok[ok["wheel"] == wheel]
+        for r in part.itertuples():
+            i = int(np.argmin(np.abs(speeds - r.speed_mps * 3.6)))
+            j = int(np.searchsorted(orders, r.order))
+            grid[i, j] = r.evolution_tendency / scale
+        mesh = ax.pcolormesh(_edges(orders), _edges(speeds), np.ma.masked_invalid(grid), cmap=cmap,
+                             vmin=-1.0, vmax=1.0, shading="flat")
+        radius = float(part["rolling_radius_m"].mean()) if len(part) else math.nan
+        v_line = np.linspace(speeds.min(), speeds.max(), 100)
+        for n, (f, name) in enumerate(mode_lines):
+            theta = 2.0 * math.pi * radius * f / (v_line / 3.6)
+            inside = (theta >= orders.min() - 0.5) & (theta <= orders.max() + 0.5)
+            if not inside.any():
+                continue
+            ax.plot(theta[inside], v_line[inside], color="black", lw=0.9, ls=("--", ":", "-.", (0, (5, 1, 1, 1)))[n % 4],
+                    label=f"{f:.1f} Hz {name}")
+        ax.set_xlim(orders.min() - 0.5, orders.max() + 0.5)
+        ax.set_xlabel("OOR order θ (–)")
+        ax.set_title(wheel.replace("_", " "), loc="left", fontsize=9)
+    axes[0].set_ylabel("speed (km/h)")
+    if mode_lines:
+        handles, labels = axes[0].get_legend_handles_labels()
+        if handles:
+            fig.legend(handles, labels, loc="outside lower center", ncols=min(len(labels), 3), frameon=False, fontsize=7.5)
+    if mesh is not None:
+        bar = fig.colorbar(mesh, ax=list(axes), shrink=0.9)
+        bar.set_label(f"E / max|E|  (max|E| = {scale:.3g} per rev.)", fontsize=8)
+    fig.suptitle(title, fontsize=9.5)
+    return fig
+
+
+def _edges(centres: np.ndarray) -> np.ndarray:
+    """Cell edges around sorted centres (midpoints; half a step beyond the ends)."""
+    if centres.size == 1:
+        return np.array([centres[0] - 0.5, centres[0] + 0.5])
+    mid = 0.5 * (centres[1:] + centres[:-1])
+    return np.concatenate([[2 * centres[0] - mid[0]], mid, [2 * centres[-1] - mid[-1]]])
+
+
+COUPLED_LINES = (
+    ("own_tendency", "own OOR only (−Re H_ii)", "0.45", "-"),
+    ("in_phase_tendency", "same polygon on both wheels, in phase (ψ = 0)", "#0072B2", "-"),
+    ("worst_tendency", "worst case over ψ (equal amplitudes)", "#D55E00", ":"),
+)
+
+
+def coupled_figure(coupled: pd.DataFrame, *, title: str, irw: pd.DataFrame | None = None) -> Figure:
+    """Coupled ETC of one solid-axle case (``tramwear_cli.etc.coupled.coupled_etc_table``),
+    one row of panels per wheelset: for each of its wheels the own-OOR E, E with the same
+    polygon in phase on both wheels and the worst case over the relative phase; a third
+    panel with the growth of the two coupled modes (eigenvalues of H, the fastest first),
+    which belong to the wheelset, not to one wheel. Un-normalised E per revolution, over the
+    first wheel's excitation frequency. ``irw``: optional ETC rows (own OOR) of an IRW case
+    for comparison (thin black line)."""
+    ok = coupled[coupled["status"] == "ok"]
+    sets = [s for s in ("front", "rear") if s in set(ok["wheelset"])] + sorted(
+        s for s in set(ok["wheelset"]) if s not in ("front", "rear"))
+    fig = Figure(figsize=(10.5, 2.9 * len(sets) + 0.8), layout="constrained")
+    axes = fig.subplots(len(sets), 3, sharey=True, squeeze=False)
+    handles = {}
+    n = 0
+    for row, name in zip(axes, sets):
+        part = ok[ok["wheelset"] == name]
+        wheels = [w for w in WHEEL_ORDER if w in set(part["wheel"])]
+        for ax, wheel in zip(row[:2], wheels):
+            curve = part[part["wheel"] == wheel].sort_values("order")
+            for column, label, colour, style in COUPLED_LINES:
+                (line,) = ax.plot(curve["frequency_hz"], curve[column], color=colour, ls=style, marker="o", ms=2.0,
+                                  lw=1.2, label=label)
+                handles.setdefault(label, line)
+            if irw is not None:
+                ref = irw[(irw["wheel"] == wheel) & (irw["status"] == "ok")].sort_values("order")
+                if len(ref):
+                    (line,) = ax.plot(ref["frequency_hz"], ref["evolution_tendency"], color="black", lw=0.8,
+                                      label="IRW case, own OOR")
+                    handles.setdefault(line.get_label(), line)
+            ax.set_title(f"({chr(ord('a') + n)}) {wheel.replace('_', ' ')} wheel", loc="left", fontsize=9)
+            n += 1
+        ax = row[2]
+        first = part[part["wheel"] == wheels[0]].sort_values("order")
+        (line,) = ax.plot(first["frequency_hz"], first["mode_tendency"], color="#009E73", ls="--", marker="o", ms=2.0,
+                          lw=1.2, label="coupled mode, fastest (−Re λ₁)")
+        handles.setdefault(line.get_label(), line)
+        (line,) = ax.plot(first["frequency_hz"], first["second_mode_tendency"], color="#009E73", ls=":", lw=1.0,
+                          label="coupled mode, second (−Re λ₂)")
+        handles.setdefault(line.get_label(), line)
+        ax.set_title(f"({chr(ord('a') + n)}) {name} wheelset: coupled modes", loc="left", fontsize=9)
+        n += 1
+        for ax in row:
+            ax.axhline(0.0, color="black", lw=0.7)
+            ax.grid(True, lw=0.3, ls=":")
+            ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
+        row[0].set_ylabel("E per revolution (–)")
+    for ax in axes[-1]:
+        ax.set_xlabel("excitation frequency f (Hz)")
+    fig.legend(list(handles.values()), list(handles.keys()), loc="outside lower center", ncols=3, frameon=False,
+               fontsize=7.5)
+    fig.suptitle(title, fontsize=9.5)
+    return fig

@@ -1,0 +1,75 @@
+"""Natural frequencies of a case's model near the ETC peaks.
+
+The model is built from the resolved case as ``tramwear modes`` builds it
+(``tramwear_cli.vehicle.model_from_case``; vehicle on the track with the contact linearised
+at the static wheel load, ``vehicle_modes``; docs/vehicle_model.md), plus the axle bridge's
+component modes. A mode is *near* a peak at f when |f_mode − f| ≤ max(rel·f, Δf), with
+Δf = v/(2πr) the frequency step between neighbouring orders (the ETC cannot place a peak
+more finely than that) and ``rel`` 10 % by default. Modes that come in front/rear or
+left/right pairs of equal frequency and the same coordinate name are listed once.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
+
+from tramwear_cli.vehicle import axle_bridge_modes, default_contact_stiffness, model_from_case, vehicle_modes
+from tramwear_cli.vehicle.parameters import DEFAULT_PARAMETERS
+
+NEAR_RELATIVE = 0.10
+"""Relative frequency window of "near" (see module docstring)."""
+
+
+@dataclass(frozen=True)
+class NaturalMode:
+    frequency_hz: float
+    damping_ratio: float
+    name: str
+    """Coordinate with the largest kinetic-energy share (e.g. ``front_bridge.mode2``), or
+    ``axle bridge component: …`` for the bridge's own modes."""
+    label: str
+    """Full description (kinetic and strain energy shares)."""
+
+
+def _model_key(case: dict[str, Any]) -> str:
+    # The modes depend on the vehicle, track and speed; not on contact, excitation or solver.
+    return json.dumps({k: case.get(k) for k in ("vehicle", "track", "operation")}, sort_keys=True, default=str)
+
+
+@lru_cache(maxsize=64)
+def _modes_for(key: str) -> tuple[NaturalMode, ...]:
+    case = json.loads(key)
+    model = model_from_case(case)
+    modes = [NaturalMode(m.frequency_hz, m.damping_ratio, m.coordinate, m.label)
+             for m in vehicle_modes(model, default_contact_stiffness(model))]
+    for b in axle_bridge_modes(DEFAULT_PARAMETERS, model.axle_stiffness_factor, model.flexibility):
+        modes.append(NaturalMode(b.frequency_hz, math.nan, "axle bridge component mode", b.label))
+    unique: dict[tuple, NaturalMode] = {}
+    for m in sorted(modes, key=lambda m: m.frequency_hz):
+        unique.setdefault((round(m.frequency_hz, 1), m.name), m)
+    return tuple(unique.values())
+
+
+def case_modes(case: dict[str, Any]) -> tuple[NaturalMode, ...]:
+    """Natural modes of the case's model (vehicle on track and axle-bridge component modes),
+    sorted by frequency, duplicates of equal frequency and name removed; cached per model."""
+    return _modes_for(_model_key(case))
+
+
+def modes_near(modes, frequency_hz: float, step_hz: float, *, relative: float = NEAR_RELATIVE,
+               limit: int = 3) -> list[NaturalMode]:
+    """The ``limit`` modes closest to ``frequency_hz`` within the window of the module docstring."""
+    window = max(relative * frequency_hz, step_hz)
+    near = [m for m in modes if abs(m.frequency_hz - frequency_hz) <= window]
+    return sorted(near, key=lambda m: abs(m.frequency_hz - frequency_hz))[:limit]
+
+
+def format_modes(modes) -> str:
+    """``65.7 Hz front_bridge.mode2; 79.4 Hz front_inner.rim.yaw`` (or ``none``)."""
+    if not modes:
+        return "none within the window"
+    return "; ".join(f"{m.frequency_hz:.1f} Hz {m.name}" for m in modes)

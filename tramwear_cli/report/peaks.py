@@ -1,0 +1,73 @@
+"""The distinctive growing orders of each ETC curve, with the natural modes near them.
+
+A positive peak (``tramwear_cli.etc.find_etc_peaks``: a local maximum with E > 0) is
+*distinctive* when its E is at least :data:`DISTINCT_FRACTION` of the largest |E| of its
+own curve (case × wheel); at most :data:`MAX_PEAKS` per curve, largest first. A peak at the
+first or last simulated order is flagged ``at_edge`` (the true maximum may lie outside).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from tramwear_cli.etc import find_etc_peaks
+from tramwear_cli.report.modes import case_modes, format_modes, modes_near
+from tramwear_cli.scenario.values import WHEEL_NAMES
+
+DISTINCT_FRACTION = 0.10
+MAX_PEAKS = 5
+
+PEAK_COLUMNS = ["scenario", "case_id", "label", "wheel", "order", "frequency_hz", "wavelength_mm",
+                "evolution_tendency", "etc_normalized", "at_edge", "modes_near"]
+
+
+def distinctive_peaks(etc: pd.DataFrame, cases: dict[str, dict] | None = None, *,
+                      value: str = "evolution_tendency", fraction: float = DISTINCT_FRACTION,
+                      max_peaks: int = MAX_PEAKS) -> pd.DataFrame:
+    """Distinctive positive peaks of every curve of an ETC table (module docstring).
+
+    ``etc``: rows of DESIGN.md §6 (``scenario``, ``case_id``, ``label``, ``wheel``, ``order``,
+    ``frequency_hz``, ``rolling_radius_m``, ``speed_mps``, ``evolution_tendency``,
+    ``etc_normalized``, ``status``); ``value`` is the column searched. With ``cases`` (case id
+    → resolved case dict) each peak lists the natural modes near it
+    (``tramwear_cli.report.modes``). Columns :data:`PEAK_COLUMNS`; ``wavelength_mm`` = 2πr/θ.
+    """
+    out = []
+    ok = etc[etc["status"] == "ok"] if "status" in etc.columns else etc
+    rank = {w: i for i, w in enumerate(WHEEL_NAMES)}
+    for (scenario, case_id, wheel), curve in ok.groupby(["scenario", "case_id", "wheel"], sort=False):
+        curve = curve.sort_values("order")
+        e = curve[value].to_numpy(float)
+        if not np.isfinite(e).any():
+            continue
+        scale = float(np.nanmax(np.abs(e)))
+        peaks = find_etc_peaks(curve["order"].to_numpy(float), curve["frequency_hz"].to_numpy(float), e)
+        peaks = peaks[(peaks["kind"] == "positive") & (peaks["evolution_tendency"] >= fraction * scale)]
+        peaks = peaks.sort_values("evolution_tendency", ascending=False).head(max_peaks)
+        by_order = curve.set_index("order")
+        modes = case_modes(cases[case_id]) if cases and case_id in cases else None
+        for p in peaks.itertuples():
+            order = int(round(p.order))
+            r = by_order.loc[order]
+            radius = float(r["rolling_radius_m"])
+            step = float(r["speed_mps"]) / (2.0 * math.pi * radius)
+            out.append({
+                "scenario": scenario, "case_id": case_id, "label": r.get("label", case_id), "wheel": wheel,
+                "order": order, "frequency_hz": float(p.frequency_hz),
+                "wavelength_mm": 1e3 * 2.0 * math.pi * radius / order,
+                "evolution_tendency": float(r[value]),
+                "etc_normalized": float(r["etc_normalized"]) if "etc_normalized" in r else math.nan,
+                "at_edge": bool(p.at_edge),
+                "modes_near": format_modes(modes_near(modes, float(p.frequency_hz), step)) if modes is not None else "",
+            })
+    frame = pd.DataFrame(out, columns=PEAK_COLUMNS)
+    if frame.empty:
+        return frame
+    frame["_w"] = frame["wheel"].map(rank)
+    order_of_cases = {cid: i for i, cid in enumerate(pd.unique(etc["case_id"]))}
+    frame["_c"] = frame["case_id"].map(order_of_cases)
+    frame = frame.sort_values(["_c", "_w", "evolution_tendency"], ascending=[True, True, False], kind="stable")
+    return frame.drop(columns=["_w", "_c"]).reset_index(drop=True)
