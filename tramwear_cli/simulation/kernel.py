@@ -43,7 +43,7 @@ from tramwear_cli.simulation.layout import (
     STATUS_LOSS_OF_CONTACT, STATUS_NAN, STATUS_OK, STATUS_RUNAWAY, STATUS_WHEEL_CLIMB,
 )
 from tramwear_cli.wear.circumferential import accumulate_arc_kernel
-from tramwear_cli.wear.kth import patch_wear_kernel
+from tramwear_cli.wear.kth import patch_wear_params_kernel
 
 search_contact_kernel = _search.search_contact_kernel
 MAX_PATCHES = _search.MAX_PATCHES
@@ -61,7 +61,7 @@ F_Z_REL = _search.P_Z
 
 @njit(cache=True)
 def wheel_contact_kernel(disp, vel, side, centre, rail_dy, rail_dpsi, beta, oor_amp, oor_order,
-                         par, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
+                         par, wear_params, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
                          search_out, patch, wrench, p, q, vs, slip, dx, xc):
     """Contact of one wheel (rim) with its rail.
 
@@ -163,7 +163,8 @@ def wheel_contact_kernel(disp, vel, side, centre, rail_dy, rail_dpsi, beta, oor_
             fx_fs, fy_fs, mz = fastsim_kernel(a, b, normal, G, c11, c22, c23, mu, 0.0, 0.0, V,
                                               flex, xi_x, xi_y, phi, nx, ny,
                                               p, q, vs, slip, dx, xc)
-        depth, x_wear = patch_wear_kernel(p, vs, slip, dx, xc, nx, ny, V, par[P_HARDNESS])
+        depth, x_wear, _ = patch_wear_params_kernel(p, vs, slip, dx, xc, nx, ny, V, par[P_HARDNESS],
+                                                    wear_params, p[0:0])  # no per-strip output
 
         # Force of the rail on the wheel (frame axes) and its moment about the rim centre.
         Fx = fx
@@ -202,7 +203,7 @@ def wheel_contact_kernel(disp, vel, side, centre, rail_dy, rail_dpsi, beta, oor_
 
 @njit(cache=True)
 def _accelerations(q, v, t, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_dy, rail_dpsi,
-                   extra_damping, spin_row0, oor_amp, oor_order, ramp_time, par, nx, ny,
+                   extra_damping, spin_row0, oor_amp, oor_order, ramp_time, par, wear_params, nx, ny,
                    w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
                    search_out, patches, n_patches, wrench, disp, vel, p, qq, vs, slip, dx, xc,
                    beta):
@@ -231,7 +232,7 @@ def _accelerations(q, v, t, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail
         beta[w] = par[P_SPIN_RATE] * t + disp[4] - spin_row0[w]
         n_patches[w] = wheel_contact_kernel(
             disp, vel, side[w], rim_centre[w], rail_dy[w], rail_dpsi[w], beta[w],
-            ramp * oor_amp[w], oor_order[w], par, nx, ny,
+            ramp * oor_amp[w], oor_order[w], par, wear_params, nx, ny,
             w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
             search_out, patches[w], wrench, p, qq, vs, slip, dx, xc)
         for i in range(n):
@@ -244,7 +245,7 @@ def _accelerations(q, v, t, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail
 @njit(cache=True)
 def integrate_kernel(q, v, t_start, n_steps, a0, AK, AC, Bw, rim_map, rim_centre, side,
                      rail_dy, rail_dpsi, extra_damping, bounded, spin_row0,
-                     oor_amp, oor_order, ramp_time, par, nx, ny,
+                     oor_amp, oor_order, ramp_time, par, wear_params, nx, ny,
                      w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
                      record_from_step, record_revolutions, wear_bins, record_state, stats,
                      climb_state, last_patches, last_n_patches):
@@ -291,7 +292,7 @@ def integrate_kernel(q, v, t_start, n_steps, a0, AK, AC, Bw, rim_map, rim_centre
 
     _accelerations(q, v, t_start, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_dy,
                    rail_dpsi, extra_damping, spin_row0, oor_amp, oor_order, ramp_time, par,
-                   nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
+                   wear_params, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
                    search_out, patches, n_patches, wrench, disp, vel, p, qq, vs, slip, dx, xc,
                    beta)
     status = STATUS_OK
@@ -307,7 +308,7 @@ def integrate_kernel(q, v, t_start, n_steps, a0, AK, AC, Bw, rim_map, rim_centre
         beta_prev3 = beta[3]
         _accelerations(q, vh, t, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_dy,
                        rail_dpsi, extra_damping, spin_row0, oor_amp, oor_order, ramp_time, par,
-                       nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
+                       wear_params, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
                        search_out, patches, n_patches, wrench, disp, vel, p, qq, vs, slip, dx,
                        xc, beta)
         for i in range(n):

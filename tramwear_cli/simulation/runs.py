@@ -77,7 +77,7 @@ def run(inputs: KernelInputs, q: np.ndarray, v: np.ndarray, n_steps: int, *,
         np.ascontiguousarray(spin_row0, dtype=np.float64),
         np.ascontiguousarray(oor_amp, dtype=np.float64),
         np.ascontiguousarray(oor_order, dtype=np.float64), float(ramp_s), inputs.par,
-        inputs.nx, inputs.ny, *w_arr, *r_arr,
+        inputs.wear_params, inputs.nx, inputs.ny, *w_arr, *r_arr,
         int(record_from_step), int(revolutions), wear, record_state, stats, climb_state,
         last_patches, last_n)
     recorded = np.where(record_state[:, 2] > 0, float(revolutions), 0.0)

@@ -6,6 +6,7 @@ plain float64 arrays and one packed parameter vector here; the kernels never see
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -20,6 +21,7 @@ from tramwear_cli.simulation import layout as L
 from tramwear_cli.track.curve import rail_offsets
 from tramwear_cli.vehicle import DEFAULT_PARAMETERS, TramParameters, VehicleModel, build_vehicle_model
 from tramwear_cli.wear import DEFAULT_HARDNESS_PA
+from tramwear_cli.wear.kth import DEFAULT_WEAR_MAP, WearMap
 
 WHEEL_NAMES = ("front_outer", "front_inner", "rear_outer", "rear_inner")
 
@@ -35,6 +37,11 @@ FLANGE_ANGLE_RAD = math.radians(70.0)
 CLIMB_DISTANCE_M = 2.0
 """Running distance over which Y/Q is averaged for the wheel-climb check (the 2 m window of
 EN 14363's flange-climbing assessment)."""
+
+WHEEL_SEARCH_STEP_M = float(__import__("os").environ.get("TRAMWEAR_WHEEL_STEP_M", "0.25e-3"))
+"""Lateral step of the wheel-profile samples that the contact search scans (m). The search
+cost is proportional to the samples over the rail head; the deepest point of each patch is
+refined between samples, so 0.25 mm resolves even the ≈1 mm wide flange patch."""
 
 LOSS_OF_CONTACT_S = 0.02
 """A wheel without any contact for longer than this ends the run (loss of contact)."""
@@ -52,6 +59,7 @@ class KernelInputs:
 
     model: VehicleModel
     par: np.ndarray
+    wear_params: np.ndarray
     nx: int
     ny: int
     a0: np.ndarray
@@ -81,6 +89,23 @@ class KernelInputs:
         return np.ascontiguousarray(self.rim_map[:, 4, :])
 
 
+WEAR_MAP_SMOOTHING_MPS = 0.1
+WEAR_MAP_SMOOTHING_PRESSURE_RATIO = 0.1
+"""Widths of the smooth ramps that replace the steps of Jendel's map in the simulation
+(sliding velocity, m/s; pressure, fraction of H). The ETC linearises the wear response to
+a 1 µm OOR; with the discontinuous map an element near a region boundary jumps by a factor
+of 10–100 under that perturbation, and E stops being linear in the amplitude (measured:
+E at order 17 changed sign between A0 = 1 µm and 2 µm). With these ramps E at 1 and 2 µm
+agrees to < 0.1 % (benchmarks/convergence.py --amplitude-ratio 2). The ramps keep the map's
+mean across each boundary (``wear.kth.WearMap``)."""
+
+
+def wear_map_for_case(case: dict) -> WearMap:
+    """The KTH wear map used by the simulation: Jendel's map with smoothed boundaries."""
+    return dataclasses.replace(DEFAULT_WEAR_MAP, velocity_smoothing_mps=WEAR_MAP_SMOOTHING_MPS,
+                               pressure_smoothing_ratio=WEAR_MAP_SMOOTHING_PRESSURE_RATIO)
+
+
 def case_speed_mps(case: dict) -> float:
     return float(case["operation"]["speed_mps"])
 
@@ -105,7 +130,7 @@ def build_kernel_inputs(case: dict, params: TramParameters = DEFAULT_PARAMETERS)
         cant_rad=cant_rad,
     )
     friction = FRICTION_VARIANTS[contact["friction"]]
-    tables = contact_tables(load_wheel_profile(contact["wheel_profile"]),
+    tables = contact_tables(load_wheel_profile(contact["wheel_profile"], ds=WHEEL_SEARCH_STEP_M),
                             load_rail_profile(contact["rail_profile"]), r0=model.r0)
     nx, ny = (int(v) for v in solver["fastsim_grid"])
 
@@ -145,6 +170,7 @@ def build_kernel_inputs(case: dict, params: TramParameters = DEFAULT_PARAMETERS)
     return KernelInputs(
         model=model,
         par=par,
+        wear_params=wear_map_for_case(case).as_array(),
         nx=nx,
         ny=ny,
         a0=np.ascontiguousarray(Minv @ model.f_const),
