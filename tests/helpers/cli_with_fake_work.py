@@ -1,0 +1,13 @@
+"""Test-only entry point: the ``tramwear`` CLI with the synthetic work functions.
+
+Used by tests that need a real separate process (interrupt by a signal)."""
+
+import sys
+
+import tramwear_cli.study.executor as executor
+from tramwear_cli.cli import app
+
+executor.DEFAULT_WORK_MODULE = "helpers.fake_work"
+
+if __name__ == "__main__":
+    sys.exit(app(prog_name="tramwear"))

@@ -1,0 +1,117 @@
+"""Test-only work functions with the contract of ``tramwear_cli.simulation.work_unit``.
+
+They produce rows of the documented shape with *synthetic* wear
+``W(β) = c·cos(θβ + φ) + mean`` whose ETC is known in closed form:
+``E = −(c/A0)·cos φ`` (DESIGN.md §2 step 4). Nothing here is physics; it drives the
+executor, the store and the aggregation in tests. Like the real accumulation
+(docs/conventions.md §3) the wear is stored as averages over the bins [2πk/N, 2π(k+1)/N)
+and the initial deviation as point values at the bin centres 2π(k+½)/N.
+
+Behaviour switches (environment variables, inherited by spawned workers):
+``TRAMWEAR_FAKE_FAIL_ORDERS`` comma list of orders whose units fail;
+``TRAMWEAR_FAKE_FAIL_SETTLE`` a flexibility (A-D) whose cases fail to settle;
+``TRAMWEAR_FAKE_SLEEP_S`` seconds each unit sleeps; ``TRAMWEAR_FAKE_LOG_DIR`` a folder
+that receives one file per call (to count settle and unit calls).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+import uuid
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+WHEELS = ("front_outer", "front_inner", "rear_outer", "rear_inner")
+ROLLING_RADIUS_M = {"front_outer": 0.318, "front_inner": 0.322, "rear_outer": 0.319, "rear_inner": 0.321}
+FLEX_GAIN = {"A": 0.5, "B": 0.8, "C": 1.2, "D": 1.0}
+
+
+class SimulationFailure(Exception):
+    def __init__(self, reason: str):
+        super().__init__(reason)
+        self.reason = reason
+
+
+def synthetic_ratio_and_phase(case: dict, wheel: str, order: int) -> tuple[float, float]:
+    """|Ŵ/Â| and φ (rad) of the synthetic wear at ``order`` on the excited ``wheel``."""
+    gain = FLEX_GAIN[case["vehicle"]["flexibility"]] * case["vehicle"]["axle_stiffness_factor"]
+    ratio = 1e-3 * gain * (1.0 + 0.5 * math.sin(order / 5.0)) * (1.2 if wheel.endswith("outer") else 0.8)
+    phase = 2.0 * math.pi * order / 17.0 + 0.3 * gain
+    return ratio, phase
+
+
+def expected_evolution_tendency(case: dict, wheel: str, order: int) -> float:
+    ratio, phase = synthetic_ratio_and_phase(case, wheel, order)
+    return -ratio * math.cos(phase)
+
+
+def _bin_average(order: int, n: int) -> float:
+    """Mean of cos(θβ + ψ) over a bin of width 2π/N, relative to its centre value: sinc(πθ/N)."""
+    x = np.pi * order / n
+    return float(np.sin(x) / x)
+
+
+def _log(kind: str) -> None:
+    folder = os.environ.get("TRAMWEAR_FAKE_LOG_DIR")
+    if folder:
+        (Path(folder) / f"{kind}-{os.getpid()}-{uuid.uuid4().hex}").touch()
+
+
+class SettledState:
+    def __init__(self, case_id: str, baseline: np.ndarray):
+        self.case_id = case_id
+        self.baseline = baseline
+
+    def save(self, path: Path) -> None:
+        np.savez(path, case_id=np.array(self.case_id), baseline=self.baseline)
+
+    @classmethod
+    def load(cls, path: Path) -> "SettledState":
+        with np.load(path) as data:
+            return cls(str(data["case_id"]), data["baseline"])
+
+
+def settle_case(case: dict) -> SettledState:
+    _log("settle")
+    if case["vehicle"]["flexibility"] == os.environ.get("TRAMWEAR_FAKE_FAIL_SETTLE"):
+        raise SimulationFailure("derailment while settling (synthetic)")
+    return SettledState(case["case_id"], np.full(case["solver"]["circumferential_bins"], 3e-9))
+
+
+def run_unit(case: dict, settled: SettledState, wheel: str, orders: list[int]) -> pd.DataFrame:
+    _log("unit")
+    assert settled.case_id == case["case_id"]
+    time.sleep(float(os.environ.get("TRAMWEAR_FAKE_SLEEP_S", "0")))
+    fail = {int(x) for x in os.environ.get("TRAMWEAR_FAKE_FAIL_ORDERS", "").split(",") if x}
+    n = case["solver"]["circumferential_bins"]
+    centres = 2.0 * np.pi * (np.arange(n) + 0.5) / n
+    a0 = case["excitation"]["amplitude_m"]
+    rows = []
+    for order in orders:
+        if order in fail:
+            raise SimulationFailure(f"loss of contact at order {order} (synthetic)")
+        for w in WHEELS:
+            if w == wheel:
+                ratio, phase = synthetic_ratio_and_phase(case, wheel, order)
+                wear = ratio * a0 * _bin_average(order, n) * np.cos(order * centres + phase) + 2e-9
+                initial = a0 * np.cos(order * centres)
+            else:  # cross-talk to the other wheels, no OOR of their own
+                wear = 1e-4 * a0 * np.cos(order * centres + 1.0)
+                initial = np.zeros(n)
+            rows.append(
+                dict(
+                    excited_wheel=wheel, order=order, wheel=w, status="ok", reason="",
+                    amplitude_m=a0, speed_mps=case["operation"]["speed_mps"],
+                    rolling_radius_m=ROLLING_RADIUS_M[w], n_bins=n,
+                    wear_m=wear.tolist(), initial_m=initial.tolist(),
+                    normal_force_mean_n=46e3, normal_force_min_n=40e3, normal_force_max_n=52e3,
+                    creepage_x_mean=1e-4, creepage_y_mean=5e-3, spin_mean_1pm=0.1,
+                    patches_mean=1.5, patches_max=2.0, revolutions=case["solver"]["revolutions"],
+                    time_step_s=case["solver"]["time_step_s"], sim_time_s=1.0, wall_time_s=0.01,
+                )
+            )
+    return pd.DataFrame(rows)

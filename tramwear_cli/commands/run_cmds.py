@@ -1,0 +1,203 @@
+"""Commands ``run``, ``etc`` and ``validate``: scenario files in, result stores and ETCs out.
+
+User errors (bad file, key or value, missing file, locked store) print one message on
+stderr and exit with code 2. ``run`` exits 1 when units failed and 130 when interrupted.
+"""
+
+from __future__ import annotations
+
+import inspect
+import sys
+from enum import Enum
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+
+from tramwear_cli.scenario import ScenarioError, format_orders, load_scenario, parse_orders
+from tramwear_cli.scenario.values import WHEEL_NAMES
+
+EXIT_FAILED_UNITS = 1
+EXIT_USER_ERROR = 2
+EXIT_INTERRUPTED = 130
+
+
+class Normalize(str, Enum):
+    curve = "curve"
+    joint = "joint"
+    none = "none"
+
+
+class FigureFormat(str, Enum):
+    png = "png"
+    pdf = "pdf"
+    svg = "svg"
+
+
+def _fail(message: str, code: int = EXIT_USER_ERROR) -> typer.Exit:
+    typer.echo(f"error: {message}", err=True)
+    return typer.Exit(code=code)
+
+
+def validate(
+    files: List[Path] = typer.Argument(..., help="Scenario YAML files to check.", show_default=False),
+    set_: List[str] = typer.Option([], "--set", metavar="KEY=VALUE",
+                                   help="Override a base key as `run` would, e.g. vehicle.axle_stiffness_factor=1.5."),
+) -> None:
+    """Check scenario files and print their expanded cases (ids, swept values, speed, units).
+
+    Errors name the file, the key path, the bad value and what is allowed; exit code 2.
+    """
+    bad = 0
+    for path in files:
+        try:
+            scenario = load_scenario(path, set_)
+        except ScenarioError as exc:
+            typer.echo(f"error: {exc}", err=True)
+            bad += 1
+            continue
+        cases = scenario.cases()
+        units = sum(len(c.wheels) * len(c.orders) for c in cases)
+        typer.echo(f"{path}: ok - scenario {scenario.name!r}, {len(cases)} case(s), {units} work unit(s)")
+        for case in cases:
+            d = case.to_dict()
+            radius = d["track"]["curve_radius_m"]
+            track = "straight" if radius is None else f"R = {radius:g} m"
+            typer.echo(
+                f"  {case.case_id}  {case.label() if case.parameters else '(base)'}: {track}, "
+                f"v = {case.speed_mps * 3.6:.1f} km/h, {d['vehicle']['flexibility']}/{d['vehicle']['wheelset']}, "
+                f"friction {d['contact']['friction']}, orders {format_orders(case.orders)}, wheels {','.join(case.wheels)}"
+            )
+    if bad:
+        raise typer.Exit(code=EXIT_USER_ERROR)
+
+
+def run(
+    file: Path = typer.Argument(..., help="Scenario YAML file.", show_default=False),
+    out: Optional[Path] = typer.Option(None, "--out", help="Result store folder (default: results/<scenario name>, "
+                                       "with the --set overrides appended to the name)."),
+    jobs: int = typer.Option(2, "--jobs", "-j", min=1, max=256, help="Worker processes (one numba thread each)."),
+    orders: Optional[str] = typer.Option(None, "--orders", metavar="SPEC",
+                                         help="Orders to run instead of the file's, e.g. 1-12 or 1-5,9."),
+    wheels: Optional[str] = typer.Option(None, "--wheels", metavar="LIST",
+                                         help=f"Excited wheels instead of the file's, comma-separated: {','.join(WHEEL_NAMES)}."),
+    set_: List[str] = typer.Option([], "--set", metavar="KEY=VALUE",
+                                   help="Override a base key (validated like the file); setting a swept key pins it."),
+    resume: bool = typer.Option(True, "--resume/--fresh",
+                                help="Skip units already in the store, or delete the store's results first."),
+    retry_failed: bool = typer.Option(False, "--retry-failed", help="Run again the units recorded as failed."),
+) -> None:
+    """Simulate every work unit (case x excited wheel x order) of a scenario into a result store.
+
+    Runs on --jobs worker processes, shows progress (units done, failed, ETA), and writes
+    the store: scenario.yaml, manifest.json, cases.parquet and one Parquet file per unit,
+    each written atomically. Re-running resumes; a second run on the same store is refused
+    while one is running. Exit code 1 if units failed, 2 on user errors, 130 if interrupted.
+    """
+    from tramwear_cli.study.executor import WorkUnavailable
+    from tramwear_cli.study.progress import make_progress
+    from tramwear_cli.study.runner import default_store_dir, execute_run
+    from tramwear_cli.study.store import ResultStore, StoreError
+
+    overrides = list(set_)
+    if orders is not None:
+        try:
+            parse_orders(orders)
+        except ValueError as exc:
+            raise _fail(f"--orders {orders}: {exc}") from None
+        overrides.append(f"excitation.orders={orders}")
+    if wheels is not None:
+        names = [w.strip() for w in wheels.split(",") if w.strip()]
+        unknown = [w for w in names if w not in WHEEL_NAMES]
+        if unknown or not names:
+            raise _fail(f"--wheels {wheels}: unknown wheel {', '.join(unknown) or '(none given)'}; "
+                        f"allowed: {', '.join(WHEEL_NAMES)}")
+        overrides.append(f"excitation.wheels={','.join(names)}")
+    try:
+        scenario = load_scenario(file, overrides)
+    except ScenarioError as exc:
+        raise _fail(str(exc)) from None
+    store = ResultStore(out if out is not None else default_store_dir(scenario, set_))
+    try:
+        summary = execute_run(scenario, store, jobs=jobs, fresh=not resume, retry_failed=retry_failed,
+                              set_overrides=set_, command=["tramwear", *sys.argv[1:]], progress=make_progress())
+    except StoreError as exc:
+        raise _fail(str(exc)) from None
+    except WorkUnavailable as exc:
+        raise _fail(str(exc), code=EXIT_FAILED_UNITS) from None
+
+    counts = summary.counts
+    typer.echo(
+        f"{scenario.name}: {summary.total_units} units: {counts['ok']} ok, {counts['failed']} failed, "
+        f"{counts['pending']} pending (this run: {len(summary.outcomes)} run, {summary.skipped_units} skipped) "
+        f"in {summary.wall_time_s:.1f} s -> {store.root}"
+    )
+    for outcome in summary.failed[:10]:
+        first = outcome.reason.splitlines()[0] if outcome.reason else ""
+        typer.echo(f"  failed: case {outcome.key.case_id} {outcome.key.excited_wheel} order {outcome.key.order}: {first}",
+                   err=True)
+    if len(summary.failed) > 10:
+        typer.echo(f"  ... and {len(summary.failed) - 10} more failed units (see the unit files' reason column)", err=True)
+    if summary.interrupted:
+        typer.echo("interrupted: the store holds only complete units; run the same command again to finish", err=True)
+        raise typer.Exit(code=EXIT_INTERRUPTED)
+    if counts["failed"]:
+        raise typer.Exit(code=EXIT_FAILED_UNITS)
+
+
+def etc(
+    results: List[Path] = typer.Argument(..., help="Result stores, or folders holding several.", show_default=False),
+    out: Optional[Path] = typer.Option(None, "--out", help="Folder for the figures (default: <store>/figures)."),
+    normalize: Normalize = typer.Option(Normalize.curve, "--normalize",
+                                        help="Scale E so that the largest |E| is 1 per curve, jointly over a "
+                                             "figure's curves, or not at all."),
+    fmt: FigureFormat = typer.Option(FigureFormat.png, "--format", help="Figure file format."),
+    top: int = typer.Option(3, "--top", min=1, max=50, help="Dominant growing orders to print per curve."),
+) -> None:
+    """Reduce result stores to evolution tendency curves (ETCs).
+
+    Writes etc.parquet into each store, draws one figure per store (the curves of a sweep
+    together, the legend naming the swept parameters) and prints the dominant growing
+    orders per wheel (order, frequency, E).
+    """
+    from tramwear_cli.study import aggregate
+    from tramwear_cli.study.store import StoreError
+
+    try:
+        stores = aggregate.find_stores(results)
+    except StoreError as exc:
+        raise _fail(str(exc)) from None
+    for store in stores:
+        try:
+            table = aggregate.etc_table(store, normalize.value)
+        except StoreError as exc:
+            raise _fail(str(exc)) from None
+        aggregate.write_etc_table(store, table)
+        parameters = aggregate.parameter_columns(store.read_cases())
+        ok = int((table["status"] == "ok").sum())
+        typer.echo(f"{store.root}: {len(table)} ETC rows ({ok} ok) -> {store.etc_path}")
+        if ok == 0:
+            typer.echo(f"{store.root}: no successful units; no figure drawn", err=True)
+            continue
+        scenario = str(table["scenario"].iloc[0])
+        figure = (out if out is not None else store.figures_dir) / f"{store.root.name}_etc.{fmt.value}"
+        aggregate.draw_etc(table, normalize=normalize.value, title=scenario, path=figure, parameters=parameters)
+        typer.echo(f"{store.root}: figure -> {figure}")
+        peaks = aggregate.dominant_orders(table, parameters, top=top)
+        if peaks.empty:
+            typer.echo(f"{scenario}: no growing orders (E > 0) found")
+            continue
+        typer.echo(f"{scenario}: dominant growing orders (E per revolution, un-normalised)")
+        shown = peaks.drop(columns=["scenario"]).rename(columns={"evolution_tendency": "E"})
+        typer.echo(shown.to_string(index=False, formatters={"frequency_hz": "{:.1f}".format, "E": "{:.3e}".format}))
+
+
+def _help(doc: str) -> str:
+    """A docstring as help text: paragraphs kept, their lines joined (typer keeps line breaks)."""
+    paragraphs = inspect.cleandoc(doc).split("\n\n")
+    return "\n\n".join(" ".join(line.strip() for line in p.splitlines()) for p in paragraphs)
+
+
+def register(app: typer.Typer) -> None:
+    for name, command in (("run", run), ("etc", etc), ("validate", validate)):
+        app.command(name, help=_help(command.__doc__))(command)

@@ -1,0 +1,176 @@
+"""Reduce a result store to its ETC table (``etc.parquet``), figures and dominant orders.
+
+The ETC of a wheel uses only the wear that its own OOR causes on it (rows with
+``wheel == excited_wheel``; DESIGN.md §2, IRW). The Fourier, phase and tendency math and the
+plots belong to ``tramwear_cli.etc``; this module only gathers the rows and adds the
+kinematic columns.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from tramwear_cli.scenario.values import WHEEL_NAMES
+from tramwear_cli.study.store import ResultStore, StoreError, UnitKey, atomic_write_table
+
+NORMALIZE_MODES = ("curve", "joint", "none")
+FIGURE_FORMATS = ("png", "pdf", "svg")
+CURVE_KEYS = ("scenario", "case_id", "wheel")
+"""Columns that identify one ETC curve: one case of one scenario, one (excited) wheel."""
+
+WEAR_IS_BIN_AVERAGE = True
+"""The stored wear comes from the conservative circumferential accumulation
+(docs/conventions.md §3, ``accumulate_arc_kernel``), i.e. bin averages, while the initial
+deviation is sampled at the bin angles; ``evolution_tendency`` corrects the wear's
+sinc(πθ/N) attenuation accordingly (tramwear_cli.etc.tendency)."""
+
+
+def etc_module():
+    """The ETC layer (imported lazily: matplotlib is only needed by ``tramwear etc``)."""
+    from tramwear_cli import etc
+
+    return etc
+
+
+def find_stores(paths: Iterable[Path]) -> list[ResultStore]:
+    """Each path that is a result store, or the stores directly inside it (a results folder)."""
+    stores: list[ResultStore] = []
+    for path in paths:
+        path = Path(path)
+        if not path.exists():
+            raise StoreError(f"{path}: no such folder")
+        store = ResultStore(path)
+        if store.is_store():
+            stores.append(store)
+            continue
+        inner = [ResultStore(p) for p in sorted(path.iterdir()) if p.is_dir() and ResultStore(p).is_store()]
+        if not inner:
+            raise StoreError(f"{path}: neither a result store (no manifest.json) nor a folder of stores")
+        stores.extend(inner)
+    return stores
+
+
+def etc_table(store: ResultStore, normalize: str = "curve") -> pd.DataFrame:
+    """One row per (case, excited wheel, order) with the columns of DESIGN.md §6.
+
+    ``frequency_hz = v θ / (2π r)`` and ``wavelength_m = 2π r / θ`` with ``r`` the mean
+    rolling radius of the wheel (physics.md §6.1); ``wear_amplitude_m`` = |Ŵ|, the
+    order-θ wear amplitude per revolution. Failed units keep their row with ``status``/``reason`` and NaN
+    results. ``etc_normalized`` follows ``normalize`` (per curve by default).
+    """
+    if normalize not in NORMALIZE_MODES:
+        raise ValueError(f"normalize must be one of {', '.join(NORMALIZE_MODES)}, got {normalize!r}")
+    etc = etc_module()
+    if not store.cases_path.is_file():
+        raise StoreError(f"{store.root}: has no cases.parquet; run `tramwear run` into it first")
+    cases = store.read_cases()
+    scenario = str(cases["scenario"].iloc[0]) if len(cases) else store.root.name
+    parameters = parameter_columns(cases)
+    keys: list[UnitKey] = []
+    for case_json in cases["case_json"]:
+        case = json.loads(case_json)
+        keys += [UnitKey(case["case_id"], w, o) for w in case["excitation"]["wheels"] for o in case["excitation"]["orders"]]
+    rows = store.read_units(keys)
+    columns = ["scenario", "case_id", *parameters, "wheel", "order", "frequency_hz", "wavelength_m", "speed_mps",
+               "rolling_radius_m", "amplitude_m", "wear_amplitude_m", "amplitude_ratio", "phase_deg",
+               "evolution_tendency", "etc_normalized", "status", "reason"]
+    if rows.empty:
+        return pd.DataFrame(columns=columns)
+    own = rows[rows["wheel"] == rows["excited_wheel"]].reset_index(drop=True)
+    out = pd.DataFrame({
+        "scenario": scenario,
+        "case_id": own["case_id"].astype(str),
+        "wheel": own["wheel"].astype(str),
+        "order": own["order"].astype("int64"),
+        "speed_mps": own["speed_mps"].astype(float),
+        "rolling_radius_m": own["rolling_radius_m"].astype(float),
+        "amplitude_m": own["amplitude_m"].astype(float),
+        "status": own["status"].astype(str),
+        "reason": own["reason"].astype(str),
+    })
+    ratio, phase, tendency, wear_amplitude = [], [], [], []
+    for wear, initial, order, status in zip(own["wear_m"], own["initial_m"], own["order"], own["status"]):
+        if status != "ok":
+            for values in (ratio, phase, tendency, wear_amplitude):
+                values.append(math.nan)
+            continue
+        result = etc.evolution_tendency(np.asarray(wear, dtype=float), np.asarray(initial, dtype=float), int(order),
+                                        wear_is_bin_average=WEAR_IS_BIN_AVERAGE)
+        ratio.append(float(result.amplitude_ratio))
+        phase.append(float(result.phase_deg))
+        tendency.append(float(result.evolution_tendency))
+        wear_amplitude.append(float(result.wear_amplitude_m))
+    out["amplitude_ratio"] = ratio
+    out["phase_deg"] = phase
+    out["evolution_tendency"] = tendency
+    out["wear_amplitude_m"] = wear_amplitude
+    two_pi_r = 2.0 * np.pi * out["rolling_radius_m"]
+    out["frequency_hz"] = out["speed_mps"] * out["order"] / two_pi_r
+    out["wavelength_m"] = two_pi_r / out["order"]
+    out = out.merge(cases[["case_id", *parameters]], on="case_id", how="left")
+    out["etc_normalized"] = math.nan
+    ok = out["status"] == "ok"
+    if ok.any():
+        # joint: over every curve of the store, i.e. of its one figure
+        out.loc[ok, "etc_normalized"] = etc.normalize_frame(out[ok], normalize, curve_keys=CURVE_KEYS).to_numpy()
+    return out[columns].sort_values(["case_id", "wheel", "order"], key=_case_order(cases)).reset_index(drop=True)
+
+
+def parameter_columns(cases: pd.DataFrame) -> list[str]:
+    """The swept parameters of the cases table (dotted names)."""
+    fixed = {"scenario", "case_id", "label", "speed_mps", "case_json"}
+    return [c for c in cases.columns if c not in fixed]
+
+
+def _case_order(cases: pd.DataFrame):
+    rank = {cid: i for i, cid in enumerate(cases["case_id"])}
+    wheel_rank = {w: i for i, w in enumerate(WHEEL_NAMES)}
+
+    def key(column: pd.Series) -> pd.Series:
+        if column.name == "case_id":
+            return column.map(rank)
+        return column.map(wheel_rank) if column.name == "wheel" else column
+
+    return key
+
+
+def write_etc_table(store: ResultStore, table: pd.DataFrame) -> Path:
+    import pyarrow as pa
+
+    atomic_write_table(store.etc_path, pa.Table.from_pandas(table, preserve_index=False))
+    return store.etc_path
+
+
+def draw_etc(table: pd.DataFrame, *, normalize: str, title: str, path: Path, parameters: Sequence[str]) -> Path:
+    """Draw the ETC figure of one store (all its curves in one figure) and save it to ``path``."""
+    etc = etc_module()
+    ok = table[table["status"] == "ok"]
+    figure = etc.plot_etc(ok, curve_by=list(parameters) or None, normalization=normalize, title=title)
+    (written,) = etc.save_figure(figure, path)
+    return written
+
+
+def dominant_orders(table: pd.DataFrame, parameters: Sequence[str], top: int = 3) -> pd.DataFrame:
+    """The ``top`` growing peaks (largest positive E) of every curve (case × wheel);
+    ``at_edge`` flags a peak at the first or last order run (the true peak may lie outside)."""
+    etc = etc_module()
+    out = []
+    ok = table[table["status"] == "ok"]
+    for (case_id, wheel), curve in ok.groupby(["case_id", "wheel"], sort=False):
+        features = etc.find_features(curve["order"].to_numpy(float), curve["frequency_hz"].to_numpy(float),
+                                     curve["evolution_tendency"].to_numpy(float))
+        peaks = sorted(features.positive_peaks, key=lambda f: f.value, reverse=True)[:top]
+        for peak in peaks:
+            row = {"scenario": curve["scenario"].iloc[0], "case_id": case_id}
+            row.update({p: curve[p].iloc[0] for p in parameters})
+            row.update(wheel=wheel, order=int(round(peak.order)), frequency_hz=peak.frequency_hz,
+                       evolution_tendency=peak.value, at_edge=peak.at_edge)
+            out.append(row)
+    return pd.DataFrame(out, columns=["scenario", "case_id", *parameters, "wheel", "order", "frequency_hz",
+                                      "evolution_tendency", "at_edge"])
