@@ -146,7 +146,7 @@ def test_python_kernel_matches_jit():
     """The kernel's Python source (as under NUMBA_DISABLE_JIT=1) gives the same numbers."""
     C = kalker_coefficients(A_ / B_, NU)
     out = []
-    for k in (fastsim_kernel, fastsim_kernel.py_func):
+    for k in (fastsim_kernel, getattr(fastsim_kernel, "py_func", fastsim_kernel)):
         arrs = [np.zeros(64) for _ in range(6)]
         out.append((k(A_, B_, N_, G_, C[0], C[1], C[2], 0.3, 0.4, 0.4, 6.0, 1.0, 2e-4, 1e-3, 0.2, 8, 8, *arrs), arrs))
     np.testing.assert_allclose(out[0][0], out[1][0], rtol=1e-12)

@@ -109,7 +109,7 @@ def test_interpolated_shape_matches_exact_solution():
     assert worst < 1e-6
 
 
-@pytest.mark.parametrize("kernel", [hertz_from_force_kernel, hertz_from_force_kernel.py_func], ids=["jit", "py"])
+@pytest.mark.parametrize("kernel", [hertz_from_force_kernel, getattr(hertz_from_force_kernel, "py_func", hertz_from_force_kernel)], ids=["jit", "py"])
 def test_against_exact_both_orientations(kernel):
     es = contact_modulus(E_STEEL, 0.3)
     for A, B in [(1.56, 1.67), (1.56, 38.5), (20.0, 0.8), (0.5, 5000.0)]:
@@ -126,7 +126,7 @@ def test_swapping_curvatures_swaps_axes():
     assert r1.penetration == pytest.approx(r2.penetration, rel=1e-12)
 
 
-@pytest.mark.parametrize("kernel", [hertz_from_penetration_kernel, hertz_from_penetration_kernel.py_func],
+@pytest.mark.parametrize("kernel", [hertz_from_penetration_kernel, getattr(hertz_from_penetration_kernel, "py_func", hertz_from_penetration_kernel)],
                          ids=["jit", "py"])
 def test_inverse_recovers_force(kernel):
     """physics.md §1.5 vector 4: N -> delta -> N to round-off; and N ∝ delta^1.5."""

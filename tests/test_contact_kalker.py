@@ -23,7 +23,7 @@ def test_published_rows(a_over_b, nu, c11, c22, c23):
     assert got[:3] == pytest.approx((c11, c22, c23), rel=1e-12)
 
 
-@pytest.mark.parametrize("kernel", [kalker_coefficients_kernel, kalker_coefficients_kernel.py_func], ids=["jit", "py"])
+@pytest.mark.parametrize("kernel", [kalker_coefficients_kernel, getattr(kalker_coefficients_kernel, "py_func", kalker_coefficients_kernel)], ids=["jit", "py"])
 def test_every_table_point_is_reproduced(kernel):
     g = KALKER_TABLE["g"]
     for branch, ratio in (("a_le_b", g), ("a_ge_b", 1.0 / g)):

@@ -22,7 +22,7 @@ from tramwear_cli.contact import (
 A_, B_, N_, G_, NU = 6e-3, 5e-3, 46e3, 80.8e9, 0.3
 
 
-@pytest.mark.parametrize("kernel", [polach_kernel, polach_kernel.py_func], ids=["jit", "py"])
+@pytest.mark.parametrize("kernel", [polach_kernel, getattr(polach_kernel, "py_func", polach_kernel)], ids=["jit", "py"])
 def test_linear_limit_matches_kalker(kernel):
     """kA = kS = 1, small creepage: Fx = -G a b C11 xi_x, Fy = -G a b C22 xi_y (physics.md §2.1)."""
     C = kalker_coefficients(A_ / B_, NU)

@@ -189,7 +189,7 @@ def test_touch_point_and_kernel_contract(base):
     assert search_contact_kernel(*args, base.r0, 0.0, 0.0, 0.0, 0.0, 0.0, np.zeros((1, NFIELDS))) == -1
     # the kernel's Python source (as under NUMBA_DISABLE_JIT=1) gives the same patches
     out_py = np.zeros((MAX_PATCHES, NFIELDS))
-    n_py = search_contact_kernel.py_func(*args, base.r0, 5.3e-3, _tread_dz(5.3e-3, 50e-6), 1e-3, 0.01, 0.0, out_py)
+    n_py = getattr(search_contact_kernel, "py_func", search_contact_kernel)(*args, base.r0, 5.3e-3, _tread_dz(5.3e-3, 50e-6), 1e-3, 0.01, 0.0, out_py)
     n = search_contact_kernel(*args, base.r0, 5.3e-3, _tread_dz(5.3e-3, 50e-6), 1e-3, 0.01, 0.0, out)
     assert n_py == n
     np.testing.assert_allclose(out_py, out, rtol=1e-12, atol=1e-18)

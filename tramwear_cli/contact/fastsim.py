@@ -26,7 +26,7 @@ is solved by Newton's method started from the previous element's slip velocity (
 element's own slip velocity, not lagged by one element and not a patch-average mu as
 CONTACT uses). The equation has a unique root while ``V L p |dmu/dw| / h < 1`` (about
 0.01–0.05 for tram contacts); Newton stops when the predicted remaining error
-``(f''/2f') dw^2`` is below 1e-9 relative (usually after one step). Iterated
+``(f''/2f') dw^2`` is below 1e-7 relative (one or two steps). Iterated
 rather than explicit because an explicit (previous-element) mu would be wrong exactly at
 the stick/slip boundary, where the traction bound decides the slip zone.
 
@@ -143,7 +143,7 @@ def fastsim_kernel(a, b, normal_force, G, C11, C22, C23, mu0, fric_A, fric_B, sp
                             e = math.exp(-fric_B * w_new)
                         # Newton's error after this step is ~ (f''/2f') dw^2
                         dwi = w_new - w
-                        done = 0.5 * cw * pn * c_mu * fric_B * fric_B * e * dwi * dwi <= (1e-9 * w_new + 1e-15) * dfw
+                        done = 0.5 * cw * pn * c_mu * fric_B * fric_B * e * dwi * dwi <= (1e-7 * w_new + 1e-12) * dfw
                         w = w_new
                         if done:
                             break
