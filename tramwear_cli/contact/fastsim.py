@@ -11,8 +11,8 @@ Grid: ``ny`` strips across, ``y_j = -b + (j+1/2) 2b/ny``; each strip of half-len
 centres ``x_i = a_j - (i+1/2) dx_j`` (i = 0 at the leading edge). Tractions are evaluated
 at the element centres: the march from the leading edge (q = 0) to the first centre is a
 half step, then full steps, with the spin term integrated exactly over each step
-(``phi * mean(x)``). In full adhesion this gives Kalker's linear forces exactly (midpoint
-rule), which the tests check.
+(``phi * mean(x)``). In full adhesion this reproduces Kalker's linear forces with a
+second-order grid error (0.5/n^2 on an n x n grid, tests/test_contact_fastsim.py).
 
 Traction bound: Kalker's parabolic pressure ``p = 2N/(pi a b) (1 - x^2/a^2 - y^2/b^2)``
 (physics.md §3.3, item 3), bound ``mu p``. The element pressure reported is this same p,
@@ -25,7 +25,8 @@ slip velocity); otherwise its slip velocity ``w = V L_eff (|q*| - mu(w) p)/h`` (
 is solved by Newton's method started from the previous element's slip velocity (the
 element's own slip velocity, not lagged by one element and not a patch-average mu as
 CONTACT uses). The equation has a unique root while ``V L p |dmu/dw| / h < 1`` (about
-0.01–0.05 for tram contacts); Newton stops when the predicted remaining error
+0.01–0.05 for a tram tread contact at 6 m/s on 10x10 to 40x40 grids; it grows with V and
+with the grid density); Newton stops when the predicted remaining error
 ``(f''/2f') dw^2`` is below 1e-7 relative (one or two steps). Iterated
 rather than explicit because an explicit (previous-element) mu would be wrong exactly at
 the stick/slip boundary, where the traction bound decides the slip zone.
