@@ -258,7 +258,8 @@ def _contact_blocks(study: Study) -> list[Block]:
     if patch_rows:
         blocks.append(Table(["case", "wheel", "patch", "region", "δ (°)", "s wheel (mm)", "s rail (mm)", "N (kN)",
                              "a × b (mm)", "p0 (MPa)", "ξx", "ξy", "spin (1/m)"], patch_rows,
-                            caption="Settled contact patches (before the OOR is switched on)"))
+                            caption="Settled contact patches (before the OOR is switched on)",
+                            collapsed=len(study.cases) > 2))
     if missing:
         blocks.append(Text(f"{missing} case(s) have no settled-state patch record in the store.", note=True))
     return blocks
@@ -273,7 +274,7 @@ def _is_speed_study(study: Study) -> bool:
 def _mode_lines(study: Study, peaks: pd.DataFrame, limit: int = 4) -> list[tuple[float, str]]:
     """Natural modes to draw on the speed map: those nearest to the strongest peaks (each
     peak's own case), then the axle-bridge component modes, at most ``limit``."""
-    lines: dict[str, tuple[float, str]] = {}
+    lines: dict[float, tuple[float, str]] = {}  # keyed by the frequency (0.1 Hz) so no mode is drawn twice
     cases = study.case_dicts
     ranked = peaks.sort_values("etc_normalized", ascending=False) if not peaks.empty else peaks
     for p in ranked.itertuples():
@@ -283,14 +284,20 @@ def _mode_lines(study: Study, peaks: pd.DataFrame, limit: int = 4) -> list[tuple
         near = modes_near(case_modes(case), p.frequency_hz, step, limit=1)
         if near:
             m = near[0]
-            lines.setdefault(m.name, (m.frequency_hz, m.name))
+            lines.setdefault(round(m.frequency_hz, 1), (m.frequency_hz, _short_mode_name(m.name)))
         if len(lines) >= limit - 1:
             break
     first = cases[study.cases["case_id"].iloc[0]]
     for m in case_modes(first):
-        if m.name == "axle bridge component mode" and len(lines) < limit:
-            lines.setdefault(f"bridge {m.frequency_hz:.0f}", (m.frequency_hz, "axle bridge bending"))
+        if "axle bridge component mode" in m.name and len(lines) < limit:
+            lines.setdefault(round(m.frequency_hz, 1), (m.frequency_hz, _short_mode_name(m.name)))
     return sorted(lines.values())
+
+
+def _short_mode_name(name: str) -> str:
+    """Legend name of a (merged) mode: its first coordinate, ``(+n alike)`` for the copies."""
+    names = ["axle bridge bending" if n == "axle bridge component mode" else n for n in name.split(" / ")]
+    return names[0] + (f" (+{len(names) - 1} alike)" if len(names) > 1 else "")
 
 
 def _coupled_blocks(study: Study, slug: str) -> list[Block]:

@@ -38,6 +38,10 @@ PATCH_COLUMNS = ["case_id", "wheel", "patch", "region", "contact_angle_deg", "s_
                  "creepage_x", "creepage_y", "spin_1pm"]
 
 
+_MAX_COLUMNS = ("patches_max", "normal_force_max_n")
+_MIN_COLUMNS = ("normal_force_min_n",)
+
+
 def contact_region(contact_angle_rad: float) -> str:
     """``tread``, ``flange root`` or ``flange`` from the contact angle (module docstring)."""
     deg = math.degrees(abs(contact_angle_rad))
@@ -47,9 +51,10 @@ def contact_region(contact_angle_rad: float) -> str:
 
 
 def wheel_statistics(rows: pd.DataFrame) -> pd.DataFrame:
-    """Contact statistics per case and wheel from the unit rows (module docstring): the
-    median over the ok runs in which the wheel is not excited (``source = "passive runs"``),
-    else over its own runs (``"own runs"``). Columns :data:`WHEEL_COLUMNS`."""
+    """Contact statistics per case and wheel from the unit rows (module docstring) over the ok
+    runs in which the wheel is not excited (``source = "passive runs"``), else over its own
+    runs (``"own runs"``): the median of the means, the smallest minimum and the largest
+    maximum. Columns :data:`WHEEL_COLUMNS`."""
     out = []
     if rows.empty:
         return pd.DataFrame(columns=WHEEL_COLUMNS)
@@ -61,7 +66,7 @@ def wheel_statistics(rows: pd.DataFrame) -> pd.DataFrame:
         row = {"case_id": case_id, "wheel": wheel, "source": source}
         for c in stats:
             values = use[c].astype(float)
-            row[c] = float(values.max() if c.endswith("_max") else values.min() if c.endswith("_min")
+            row[c] = float(values.max() if c in _MAX_COLUMNS else values.min() if c in _MIN_COLUMNS
                            else values.median())
         out.append(row)
     frame = pd.DataFrame(out, columns=WHEEL_COLUMNS)

@@ -22,9 +22,9 @@ small enough to embed several dozen)."""
 
 
 def figure_png(fig: Figure, dpi: int = DPI) -> bytes:
-    """PNG bytes of a figure (tight bounding box)."""
+    """PNG bytes of a figure."""
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight")
+    fig.savefig(buffer, format="png", dpi=dpi)  # constrained layout already fits the artists
     return buffer.getvalue()
 
 
@@ -60,10 +60,10 @@ def speed_heatmap_figure(etc: pd.DataFrame, *, title: str, mode_lines: Sequence[
     wheels = [w for w in WHEEL_ORDER if w in set(etc["wheel"])]
     orders = np.array(sorted(set(etc["order"])), dtype=float)
     speeds = np.array(sorted(set(np.round(etc["speed_mps"].to_numpy(float) * 3.6, 6))), dtype=float)
-    fig = Figure(figsize=(3.9 * len(wheels) + 0.8, 3.4), layout="constrained")
+    fig = Figure(figsize=(max(6.5, 3.9 * len(wheels) + 0.8), 3.4 + 0.25 * math.ceil(len(mode_lines) / 2)),
+                 layout="constrained")
     axes = fig.subplots(1, len(wheels), sharey=True, squeeze=False)[0]
-    cmap = matplotlib.colormaps["RdBu_r"].copy()
-    cmap.set_bad("0.8")
+    cmap = matplotlib.colormaps["RdBu_r"].with_extremes(bad="0.8")
     mesh = None
     for ax, wheel in zip(axes, wheels):
         grid = np.full((speeds.size, orders.size), np.nan)
@@ -90,7 +90,7 @@ def speed_heatmap_figure(etc: pd.DataFrame, *, title: str, mode_lines: Sequence[
     if mode_lines:
         handles, labels = axes[0].get_legend_handles_labels()
         if handles:
-            fig.legend(handles, labels, loc="outside lower center", ncols=min(len(labels), 3), frameon=False, fontsize=7.5)
+            fig.legend(handles, labels, loc="outside lower center", ncols=min(len(labels), 2), frameon=False, fontsize=7.5)
     if mesh is not None:
         bar = fig.colorbar(mesh, ax=list(axes), shrink=0.9)
         bar.set_label(f"E / max|E|  (max|E| = {scale:.3g} per rev.)", fontsize=8)

@@ -5,8 +5,9 @@ The model is built from the resolved case as ``tramwear modes`` builds it
 at the static wheel load, ``vehicle_modes``; docs/vehicle_model.md), plus the axle bridge's
 component modes. A mode is *near* a peak at f when |f_mode − f| ≤ max(rel·f, Δf), with
 Δf = v/(2πr) the frequency step between neighbouring orders (the ETC cannot place a peak
-more finely than that) and ``rel`` 10 % by default. Modes that come in front/rear or
-left/right pairs of equal frequency and the same coordinate name are listed once.
+more finely than that) and ``rel`` 10 % by default. Modes of equal frequency (within 0.2 %,
+at least 0.1 Hz), such as the front/rear and left/right copies of a wheel or bridge mode, are listed once
+with their coordinate names joined by " / ".
 """
 
 from __future__ import annotations
@@ -35,6 +36,11 @@ class NaturalMode:
     """Full description (kinetic and strain energy shares)."""
 
 
+def _same_frequency_hz(f: float) -> float:
+    """Modes closer than this (0.2 %, at least 0.1 Hz) count as copies of one mode."""
+    return max(0.1, 2e-3 * f)
+
+
 def _model_key(case: dict[str, Any]) -> str:
     # The modes depend on the vehicle, track and speed; not on contact, excitation or solver.
     return json.dumps({k: case.get(k) for k in ("vehicle", "track", "operation")}, sort_keys=True, default=str)
@@ -48,15 +54,22 @@ def _modes_for(key: str) -> tuple[NaturalMode, ...]:
              for m in vehicle_modes(model, default_contact_stiffness(model))]
     for b in axle_bridge_modes(DEFAULT_PARAMETERS, model.axle_stiffness_factor, model.flexibility):
         modes.append(NaturalMode(b.frequency_hz, math.nan, "axle bridge component mode", b.label))
-    unique: dict[tuple, NaturalMode] = {}
+    groups: list[list[NaturalMode]] = []
     for m in sorted(modes, key=lambda m: m.frequency_hz):
-        unique.setdefault((round(m.frequency_hz, 1), m.name), m)
-    return tuple(unique.values())
+        if groups and m.frequency_hz - groups[-1][0].frequency_hz <= _same_frequency_hz(m.frequency_hz):
+            groups[-1].append(m)
+        else:
+            groups.append([m])
+    merged = []
+    for group in groups:
+        names = list(dict.fromkeys(m.name for m in group))
+        merged.append(NaturalMode(group[0].frequency_hz, group[0].damping_ratio, " / ".join(names), group[0].label))
+    return tuple(merged)
 
 
 def case_modes(case: dict[str, Any]) -> tuple[NaturalMode, ...]:
     """Natural modes of the case's model (vehicle on track and axle-bridge component modes),
-    sorted by frequency, duplicates of equal frequency and name removed; cached per model."""
+    sorted by frequency, modes of equal frequency merged (module docstring); cached per model."""
     return _modes_for(_model_key(case))
 
 

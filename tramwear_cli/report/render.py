@@ -32,6 +32,8 @@ class Table:
     columns: Sequence[str]
     rows: Sequence[Sequence[str]]
     caption: str = ""
+    collapsed: bool = False
+    """HTML: folded under its caption (<details>), for long reference tables."""
 
 
 @dataclass(frozen=True)
@@ -60,6 +62,8 @@ figure img { max-width: 100%; border: 1px solid #eee; }
 figcaption { font-size: 12.5px; color: #444; margin-top: .3em; }
 p.note { font-size: 12.5px; color: #555; }
 nav ul { columns: 2; }
+details { margin: .6em 0 1.2em; }
+summary { font-weight: 600; cursor: pointer; }
 """
 
 
@@ -83,6 +87,11 @@ def to_html(title: str, blocks: Sequence[Block]) -> str:
             head = "".join(f"<th>{html.escape(c)}</th>" for c in block.columns)
             body = "".join("<tr>" + "".join(f"<td>{html.escape(str(v))}</td>" for v in row) + "</tr>"
                            for row in block.rows)
+            if block.collapsed:
+                summary = html.escape(block.caption or "table")
+                parts.append(f"<details><summary>{summary} ({len(block.rows)} rows)</summary><table><thead><tr>"
+                             f"{head}</tr></thead><tbody>{body}</tbody></table></details>")
+                continue
             caption = f"<caption>{html.escape(block.caption)}</caption>" if block.caption else ""
             parts.append(f"<table>{caption}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>")
         elif isinstance(block, Image):
