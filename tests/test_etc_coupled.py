@@ -155,3 +155,41 @@ def test_coupled_table_from_unit_rows():
     assert rear_rows["mode_tendency"].iloc[0] == pytest.approx(1e-3, rel=1e-9)  # rear_inner alone grows
     failed = table[table["case_id"] == "c2"]
     assert (failed["status"] == "failed").all() and failed["reason"].str.contains("failed").all()
+
+
+@pytest.mark.slow
+def test_superposition_against_a_simultaneous_run_of_the_real_simulation():
+    """The combination rests on superposition (DESIGN.md §2: linear in the small OOR). Check it
+    on the real simulation of a solid axle (R = 60 m, case D, short solver settings, ~20 s):
+    OOR A0 cos(θβ) on both front wheels at once gives the E that the transfer measured with
+    one excited wheel at a time predicts for ψ = 0."""
+    from tramwear_cli.etc import fourier_coefficient, harmonic_deviation
+    from tramwear_cli.scenario import scenario_from_dict
+    from tramwear_cli.simulation import work_unit
+    from tramwear_cli.simulation.runs import recording_steps, run
+
+    raw = {"name": "superposition", "base": {
+        "track": {"curve_radius_m": 60}, "vehicle": {"flexibility": "D", "wheelset": "solid"},
+        "excitation": {"orders": [12, 24], "wheels": ["front_outer", "front_inner"]},
+        "solver": {"settle_s": 0.5, "transient_s": 0.1, "revolutions": 1}}}
+    case = scenario_from_dict(raw).cases()[0].to_dict()
+    settled = work_unit.settle_case(case)
+    rows = pd.concat([work_unit.run_unit(case, settled, w, [12, 24]) for w in ("front_outer", "front_inner")])
+    rows["case_id"] = case["case_id"]
+    inputs = work_unit.kernel_inputs(case)
+    n_transient = int(round(inputs.transient_s / inputs.dt))
+    n_record = recording_steps(inputs, inputs.revolutions)
+    for order in (12, 24):
+        H = transfer_matrix(rows, order, ("front_outer", "front_inner"))
+        both = run(inputs, settled.q, settled.v, n_transient + n_record, oor_amp=np.array([A0, A0, 0.0, 0.0]),
+                   oor_order=np.array([order, order, 0.0, 0.0]), ramp_s=0.5 * inputs.transient_s,
+                   record_from_step=n_transient, revolutions=inputs.revolutions)
+        assert both.ok, both.reason
+        wear = both.wear_per_revolution() - settled.baseline_wear
+        a_hat = fourier_coefficient(harmonic_deviation(order, inputs.n_bins, A0), order)
+        direct = [-(fourier_coefficient(wear[i], order, bin_average=True) / a_hat).real for i in range(2)]
+        predicted = tendency_with_phase(H, 0.0)
+        scale = np.max(np.abs(predicted))
+        np.testing.assert_allclose(direct, predicted, atol=0.02 * scale)
+        # and the coupling matters here: the own term alone is measurably different
+        assert abs(-H[0, 0].real - direct[0]) > 1e-3 * scale
