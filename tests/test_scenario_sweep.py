@@ -93,3 +93,24 @@ def test_identical_cases_are_rejected():
     # 60 and 60.0 are the same radius: two sweep entries, one case.
     with pytest.raises(ScenarioError, match="identical after resolution"):
         load({"name": "x", "sweep": {"track.curve_radius_m": [60, 60.0]}})
+
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    flex=st.lists(st.sampled_from("ABCD"), min_size=1, max_size=4, unique=True),
+    friction=st.lists(st.sampled_from(["I", "II", "III", "IV"]), min_size=1, max_size=4, unique=True),
+    factor=st.lists(st.floats(0.25, 4.0), min_size=1, max_size=3, unique=True),
+)
+def test_sweep_is_the_full_product_of_distinct_cases(flex, friction, factor):
+    s = load({"name": "x", "sweep": {"vehicle.flexibility": flex, "contact.friction": friction,
+                                      "vehicle.axle_stiffness_factor": factor}})
+    cases = s.cases()
+    assert len(cases) == len(flex) * len(friction) * len(factor)
+    assert len({c.case_id for c in cases}) == len(cases)
+    assert {tuple(c.parameters.values()) for c in cases} == {
+        (a, b, c) for a in flex for b in friction for c in factor
+    }

@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from tramwear_cli.scenario import Scenario
+from tramwear_cli.scenario.values import WHEEL_NAMES
 from tramwear_cli.study.columns import failed_rows, to_arrow
 from tramwear_cli.study.store import TMP_MARK, ResultStore, UnitKey, atomic_write_table
 
@@ -131,7 +132,7 @@ def run_study(
         progress.phase("settling cases", len(to_settle))
         settle_failures: dict[str, str] = {}
         tasks = [(work_module, cases[cid], str(store.settled_path(cid))) for cid in to_settle]
-        for (cid, reason) in _map(pool, _settle_task, tasks):
+        for (cid, reason) in _map(pool, _settle_task, tasks, jobs):
             progress.advance(f"case {cid}", "ok" if reason is None else "failed", reason or "")
             if reason is not None:
                 settle_failures[cid] = reason
@@ -151,7 +152,7 @@ def run_study(
                 progress.advance(_label(key), "failed", reason)
                 continue
             tasks.append((work_module, case, str(store.settled_path(key.case_id)), key, str(store.unit_path(key))))
-        for outcome in _map(pool, _unit_task, tasks):
+        for outcome in _map(pool, _unit_task, tasks, jobs):
             summary.outcomes.append(outcome)
             progress.advance(_label(outcome.key), outcome.status, outcome.reason)
     except KeyboardInterrupt:
@@ -188,7 +189,7 @@ def _make_pool(jobs: int) -> ProcessPoolExecutor | None:
     return ProcessPoolExecutor(max_workers=jobs, mp_context=get_context("spawn"), initializer=_init_worker)
 
 
-def _map(pool: ProcessPoolExecutor | None, fn: Callable, tasks: list[tuple]):
+def _map(pool: ProcessPoolExecutor | None, fn: Callable, tasks: list[tuple], jobs: int):
     """Yield ``fn(*task)`` for every task, as they complete (in order when serial).
 
     At most ``2 × workers`` tasks are queued at a time, so that an interrupt has little to
@@ -198,7 +199,7 @@ def _map(pool: ProcessPoolExecutor | None, fn: Callable, tasks: list[tuple]):
         for task in tasks:
             yield fn(*task)
         return
-    window = 2 * pool._max_workers  # noqa: SLF001 - the executor has no public accessor
+    window = 2 * jobs
     queue = list(reversed(tasks))
     running: set[Future] = set()
     while queue or running:
@@ -305,8 +306,6 @@ def _unit_task(work_module: str, case: dict, settled_path: str, key: UnitKey, un
 
 
 def _check_rows(rows, key: UnitKey) -> None:
-    from tramwear_cli.scenario.values import WHEEL_NAMES
-
     if len(rows) != len(WHEEL_NAMES):
         raise ValueError(f"run_unit returned {len(rows)} rows for one order; expected {len(WHEEL_NAMES)}")
     if set(rows["excited_wheel"]) != {key.excited_wheel} or set(rows["order"]) != {key.order}:

@@ -79,7 +79,8 @@ class RichProgress(Progress):
     def advance(self, label: str, status: str, reason: str = "") -> None:
         if status != "ok":
             self.failed += 1
-            self.bar.console.print(f"{label}: {status}: {reason.splitlines()[0] if reason else ''}")
+            text = f"{label}: {status}: {reason.splitlines()[0] if reason else ''}"
+            self.bar.console.print(text, markup=False, highlight=False)  # reasons may hold [brackets]
         if self.task is not None:
             self.bar.update(self.task, advance=1, failed=self.failed)
 
