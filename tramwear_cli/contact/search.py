@@ -42,7 +42,8 @@ centre in the (s, z) plane (exact: the roll axis is along x). For each wheel gri
 in the rail's span the vertical gap ``g = z_wheel - z_rail(s)`` is computed (rail height by
 cubic Hermite interpolation of ``r_z``, ``r_d1``); each maximal run of grid points with
 ``g < 0`` is one patch. The contact point of a patch is its deepest point, refined between
-grid points by a parabola through the three deepest samples.
+the neighbouring samples by a golden-section search on the gap (wheel interpolated by cubic
+Hermite).
 
 Per patch (field indices below): ``s`` on wheel and rail; normal penetration
 ``overlap*cos(delta)`` (m) with ``overlap`` the vertical interpenetration; contact angle
@@ -106,6 +107,15 @@ def _rail_height(r_s0, r_ds, r_z, r_d1, s):
 
 
 @numba.njit(cache=True, inline="always")
+def _hermite(v0, v1, m0, m1, h, t):
+    """Cubic Hermite interpolation at fraction t of an interval of length h."""
+    t2 = t * t
+    t3 = t2 * t
+    return ((2.0 * t3 - 3.0 * t2 + 1.0) * v0 + (t3 - 2.0 * t2 + t) * h * m0
+            + (-2.0 * t3 + 3.0 * t2) * v1 + (t3 - t2) * h * m1)
+
+
+@numba.njit(cache=True, inline="always")
 def _lin(arr, s0, ds, s):
     x = (s - s0) / ds
     i = int(x)
@@ -160,43 +170,61 @@ def _index_range(nw, w_s0, w_ds, r_s0, r_end, r0, u, sg, spsi):
     return i_lo, i_hi
 
 
+@numba.njit(cache=True, inline="always")
+def _gap_frac(x, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r0, dr_extra, u, zc, cg, sg, tpsi, cpsi,
+              spsi):
+    """Gap at the fractional wheel index x, the wheel interpolated by cubic Hermite (value
+    with d1, d1 with d2): linear interpolation would misplace a steep, curved flange root by
+    ~ds^2 dr''/8 (20 µm at 0.25 mm). Returns (gap, dr, d1, d2, s, z, lead)."""
+    j = int(x)
+    if j > len(w_dr) - 2:
+        j = len(w_dr) - 2
+    f = x - j
+    dr = _hermite(w_dr[j], w_dr[j + 1], w_d1[j], w_d1[j + 1], w_ds, f)
+    d1 = _hermite(w_d1[j], w_d1[j + 1], w_d2[j], w_d2[j + 1], w_ds, f)
+    d2 = w_d2[j] + f * (w_d2[j + 1] - w_d2[j])
+    s, z, xe = _wheel_point(w_s0 + x * w_ds, dr, d1, r0, dr_extra, u, zc, cg, sg, tpsi, cpsi, spsi)
+    return z - _rail_height(r_s0, r_ds, r_z, r_d1, s), dr, d1, d2, s, z, xe
+
+
 @numba.njit(cache=True)
 def _emit(row, ib, gb, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2, r0, dr_extra, u, zc,
           cg, sg, tpsi, cpsi, spsi):
-    """Refine the deepest sample ``ib`` (gap ``gb``) of a patch and fill ``row``."""
-    gm = _gap_at(ib - 1, w_s0, w_ds, w_dr, w_d1, r_s0, r_ds, r_z, r_d1, r0, dr_extra, u, zc, cg, sg, tpsi, cpsi, spsi)
-    gp = _gap_at(ib + 1, w_s0, w_ds, w_dr, w_d1, r_s0, r_ds, r_z, r_d1, r0, dr_extra, u, zc, cg, sg, tpsi, cpsi, spsi)
-    t = 0.0
-    den = gm - 2.0 * gb + gp
-    if den > 0.0 and den < math.inf:
-        t = 0.5 * (gm - gp) / den
-        if t > 0.5:
-            t = 0.5
-        elif t < -0.5:
-            t = -0.5
-    j = ib
-    if t < 0.0 and ib > 0:  # interpolate wheel data between samples j and j+1
-        j = ib - 1
-        f = 1.0 + t
-    else:
-        f = t
-    if j >= len(w_dr) - 1:
-        j = len(w_dr) - 2
-        f = 1.0
-    dr = w_dr[j] + f * (w_dr[j + 1] - w_dr[j])
-    d1 = w_d1[j] + f * (w_d1[j + 1] - w_d1[j])
-    d2 = w_d2[j] + f * (w_d2[j + 1] - w_d2[j])
-    a = w_s0 + (j + f) * w_ds
-    s, z, xe = _wheel_point(a, dr, d1, r0, dr_extra, u, zc, cg, sg, tpsi, cpsi, spsi)
-    zr = _rail_height(r_s0, r_ds, r_z, r_d1, s)
-    overlap = zr - z
-    if not (overlap >= -gb):  # never report less than the deepest sample
-        overlap = -gb
-        a = w_s0 + ib * w_ds
-        dr = w_dr[ib]
-        d1 = w_d1[ib]
-        d2 = w_d2[ib]
-        s, z, xe = _wheel_point(a, dr, d1, r0, dr_extra, u, zc, cg, sg, tpsi, cpsi, spsi)
+    """Refine the deepest sample ``ib`` (gap ``gb``) of a patch and fill ``row``: golden-section
+    search for the minimum gap between the neighbouring samples (22 steps, ~1e-4 sample)."""
+    lo = ib - 1.0 if ib > 0 else 0.0
+    hi = ib + 1.0 if ib < len(w_dr) - 1 else float(len(w_dr) - 1)
+    gr = 0.6180339887498949
+    x1 = hi - gr * (hi - lo)
+    x2 = lo + gr * (hi - lo)
+    g1 = _gap_frac(x1, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r0, dr_extra, u, zc, cg, sg, tpsi,
+                   cpsi, spsi)[0]
+    g2 = _gap_frac(x2, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r0, dr_extra, u, zc, cg, sg, tpsi,
+                   cpsi, spsi)[0]
+    for _ in range(22):
+        if g1 <= g2:
+            hi = x2
+            x2 = x1
+            g2 = g1
+            x1 = hi - gr * (hi - lo)
+            g1 = _gap_frac(x1, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r0, dr_extra, u, zc, cg, sg,
+                           tpsi, cpsi, spsi)[0]
+        else:
+            lo = x1
+            x1 = x2
+            g1 = g2
+            x2 = lo + gr * (hi - lo)
+            g2 = _gap_frac(x2, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r0, dr_extra, u, zc, cg, sg,
+                           tpsi, cpsi, spsi)[0]
+    x = x1 if g1 <= g2 else x2
+    g, dr, d1, d2, s, z, xe = _gap_frac(x, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r0, dr_extra, u, zc,
+                                        cg, sg, tpsi, cpsi, spsi)
+    if not (g <= gb):  # the sample itself is deeper (kink in the gap): keep it
+        x = float(ib)
+        g, dr, d1, d2, s, z, xe = _gap_frac(x, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r0, dr_extra,
+                                            u, zc, cg, sg, tpsi, cpsi, spsi)
+    a = w_s0 + x * w_ds
+    overlap = -g
     rd1 = _lin(r_d1, r_s0, r_ds, s)
     rd2 = _lin(r_d2, r_s0, r_ds, s)
     delta = math.atan(rd1)
