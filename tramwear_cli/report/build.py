@@ -73,8 +73,16 @@ def build_report(paths: Iterable[Path | str], out_dir: Path | str = DEFAULT_OUT,
         f"{tramwear_cli.__version__} from {len(studies)} result store(s): "
         + ", ".join(f"{s.name} ({s.store.root})" for s in studies) + "."),
         *_reading_notes()]
+    sections: list[Block] = []
+    overview: list[list[str]] = []
     for study in studies:
-        blocks += _study_section(study, result)
+        sections += _study_section(study, result, overview)
+    if overview:
+        blocks.append(Heading(2, "Overview: fastest-growing order per case and wheel", anchor="overview"))
+        blocks.append(Table(["study", "case", "wheel", "order θ", "f (Hz)", "λ (mm)", "E per rev.",
+                             "E / max|E| (study)", "natural modes near f"], overview,
+                            caption="The largest positive peak of each ETC curve (details in each study's section)"))
+    blocks += sections
     for group in compare:
         blocks += _compare_section([by_name[n] for n in group], result)
 
@@ -114,7 +122,7 @@ def _slug(text: str) -> str:
 # one study
 
 
-def _study_section(study: Study, result: ReportResult) -> list[Block]:
+def _study_section(study: Study, result: ReportResult, overview: list[list[str]]) -> list[Block]:
     slug = _slug(study.name)
     blocks: list[Block] = [Heading(2, f"Study {study.name}", anchor=slug)]
     if study.description:
@@ -141,6 +149,18 @@ def _study_section(study: Study, result: ReportResult) -> list[Block]:
     blocks.append(Heading(3, "Distinctive growing orders"))
     peaks = distinctive_peaks(study.etc, study.case_dicts)
     blocks.append(_peaks_table(peaks, study))
+    first_peaks = {key: curve.iloc[0] for key, curve in peaks.groupby(["case_id", "wheel"], sort=False)}
+    for (case_id, wheel), curve in ok.groupby(["case_id", "wheel"], sort=False):
+        p = first_peaks.get((case_id, wheel))  # the largest peak comes first
+        if p is None:
+            e_max = float(curve["evolution_tendency"].max())
+            text = ("none: E ≤ 0 at every order" if not e_max > 0 else
+                    f"no distinctive peak (largest E = {e_max:.2e}, < 10 % of the curve's max|E|)")
+            overview.append([study.name, study.label(case_id), wheel, text, "", "", "", "", ""])
+            continue
+        overview.append([study.name, p["label"], p["wheel"], f"{p['order']}{' (edge)' if p['at_edge'] else ''}",
+                         _fmt(p["frequency_hz"], ".1f"), _fmt(p["wavelength_mm"], ".0f"),
+                         _fmt(p["evolution_tendency"], ".3e"), _fmt(p["etc_normalized"], ".2f"), p["modes_near"]])
 
     blocks.append(Heading(3, "Contact situation"))
     blocks += _contact_blocks(study)
