@@ -78,20 +78,22 @@ def main():
             nslip = int(arrs[3].sum())
             print(f"  {n:2d}x{n:<2d} {label:24s} {r:11,.0f} calls/s ({1e6 / r:7.2f} us/call) in numba; "
                   f"{rp:9,.0f} calls/s from Python; {nslip}/{n * n} elements slip")
-    tables = contact_tables(load_wheel_profile("baseline"), load_rail_profile("ri60n"))
-    out = np.zeros((MAX_PATCHES, NFIELDS))
-    args = tables.kernel_args()
-    npatch = search_contact_kernel(*args, tables.r0, 5.2e-3, 2e-4, 1e-3, 0.01, 0.0, out)
-    r = _rate(lambda m: _search_loop(m, *args, tables.r0, out))
+    rail = load_rail_profile("ri60n")
+    for step in (0.1e-3, 0.25e-3):  # library default; the simulation's scan step
+        tables = contact_tables(load_wheel_profile("baseline", ds=step), rail)
+        out = np.zeros((MAX_PATCHES, NFIELDS))
+        args = tables.kernel_args()
+        npatch = search_contact_kernel(*args, tables.r0, 5.2e-3, 2e-4, 1e-3, 0.01, 0.0, out)
+        r = _rate(lambda m: _search_loop(m, *args, tables.r0, out))
 
-    def py(m):
-        for _ in range(m):
-            search_contact_kernel(*args, tables.r0, 5.2e-3, 2e-4, 1e-3, 0.01, 0.0, out)
+        def py(m):
+            for _ in range(m):
+                search_contact_kernel(*args, tables.r0, 5.2e-3, 2e-4, 1e-3, 0.01, 0.0, out)
 
-    rp = _rate(py, 0.2)
-    print(f"contact search (u=5.2 mm, yaw 10 mrad, roll 1 mrad, {npatch} patches; wheel table "
-          f"{len(tables.w_dr)} samples at {tables.w_ds * 1e3:.2f} mm):")
-    print(f"  {r:11,.0f} searches/s ({1e6 / r:.2f} us/search) in numba; {rp:9,.0f} searches/s from Python")
+        rp = _rate(py, 0.2)
+        print(f"contact search (u=5.2 mm, yaw 10 mrad, roll 1 mrad, {npatch} patches; wheel table "
+              f"{len(tables.w_dr)} samples at {tables.w_ds * 1e3:.2f} mm):")
+        print(f"  {r:11,.0f} searches/s ({1e6 / r:.2f} us/search) in numba; {rp:9,.0f} searches/s from Python")
 
 
 if __name__ == "__main__":

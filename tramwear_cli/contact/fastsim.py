@@ -27,7 +27,7 @@ element's own slip velocity, not lagged by one element and not a patch-average m
 CONTACT uses). The equation has a unique root while ``V L p |dmu/dw| / h < 1`` (about
 0.01–0.05 for a tram tread contact at 6 m/s on 10x10 to 40x40 grids; it grows with V and
 with the grid density); Newton stops when the predicted remaining error
-``(f''/2f') dw^2`` is below 1e-7 relative (one or two steps). Iterated
+``(f''/2f') dw^2`` is below 1e-6 relative (one or two steps). Iterated
 rather than explicit because an explicit (previous-element) mu would be wrong exactly at
 the stick/slip boundary, where the traction bound decides the slip zone.
 
@@ -128,25 +128,29 @@ def fastsim_kernel(a, b, normal_force, G, C11, C22, C23, mu0, fric_A, fric_B, sp
                     else:
                         w = cw * (qs - mu0 * pn)
                         e = math.exp(-fric_B * w)
-                    for _ in range(MAX_FRICTION_ITERATIONS):
-                        mu = c_mu * e + mu_inf
-                        fw = w - cw * (qs - mu * pn)
-                        dfw = 1.0 - cw * pn * c_mu * fric_B * e
+                    cwqs = cw * qs
+                    cwpn = cw * pn
+                    kd = cwpn * c_mu * fric_B
+                    it = 0
+                    while True:
+                        fw = w - cwqs + cwpn * (c_mu * e + mu_inf)
+                        dfw = 1.0 - kd * e
                         if dfw < 0.1:  # near the stick-slip instability: damped step
                             dfw = 0.1
                         w_new = w - fw / dfw
                         if w_new < 0.0:
                             w_new = 0.0
-                        xs = fric_B * (w - w_new)  # exp(-B w_new) = e exp(xs)
+                        dwi = w_new - w
+                        xs = -fric_B * dwi  # exp(-B w_new) = e exp(xs)
                         if abs(xs) < 0.01:
                             e *= 1.0 + xs * (1.0 + xs * (0.5 + xs * (1.0 / 6.0)))
                         else:
                             e = math.exp(-fric_B * w_new)
-                        # Newton's error after this step is ~ (f''/2f') dw^2
-                        dwi = w_new - w
-                        done = 0.5 * cw * pn * c_mu * fric_B * fric_B * e * dwi * dwi <= (1e-7 * w_new + 1e-12) * dfw
                         w = w_new
-                        if done:
+                        it += 1
+                        # Newton's error after this step is ~ (f''/2f') dw^2
+                        if 0.5 * kd * fric_B * e * dwi * dwi <= (1e-6 * w + 1e-12) * dfw \
+                                or it >= MAX_FRICTION_ITERATIONS:
                             break
                     mu = c_mu * e + mu_inf
                     e_prev = e
