@@ -59,7 +59,7 @@ def _stat_rows():
                                  patches_mean=(9.0 if own else n_patch), patches_max=2.0 + own,
                                  normal_force_mean_n=40e3 + order, normal_force_min_n=39e3 - order,
                                  normal_force_max_n=41e3 + order, creepage_x_mean=0.0, creepage_y_mean=1e-2,
-                                 spin_mean_1pm=0.1))
+                                 spin_mean_1pm=0.1, rolling_radius_m=0.32))
     return pd.DataFrame(rows)
 
 
@@ -141,3 +141,15 @@ def test_renderers_escape_and_embed():
     assert "## A <b> & c" in md
     assert "| k\\|1 | v |" in md and "| <i> | 1\\|2 |" in md
     assert "![fig](figures/f.png)" in md and "*note*" in md
+
+
+def test_baseline_wear_rate_and_its_mileage_equivalent(tmp_path):
+    wear = np.zeros((4, 8))
+    wear[0] = [1e-6, 3e-6] * 4  # mean 2 µm per revolution
+    np.savez(tmp_path / "c.npz", baseline_wear=wear)
+    rates = contact.baseline_wear_per_revolution(tmp_path / "c.npz")
+    assert rates["front_outer"] == pytest.approx(2e-6) and rates["rear_inner"] == 0.0
+    np.savez(tmp_path / "b.npz", baseline=np.zeros(8))
+    assert contact.baseline_wear_per_revolution(tmp_path / "b.npz") is None
+    # r = 0.5/π m: one revolution rolls 1 m, so 1000 km = 1e6 revolutions -> 2 µm x 1e6 = 2000 mm
+    assert contact.wear_mm_per_1000_km(2e-6, 0.5 / np.pi) == pytest.approx(2000.0)

@@ -253,6 +253,7 @@ def _contact_blocks(study: Study) -> list[Block]:
     for case_id, label in zip(study.cases["case_id"], study.cases["label"]):
         patches = contact_mod.settled_patches(study.store.settled_path(case_id), case_id)
         missing += patches is None
+        baseline = contact_mod.baseline_wear_per_revolution(study.store.settled_path(case_id)) or {}
         if patches is not None:
             for p in patches.itertuples():
                 patch_rows.append([label, p.wheel, str(p.patch), p.region, f"{p.contact_angle_deg:.1f}",
@@ -264,16 +265,20 @@ def _contact_blocks(study: Study) -> list[Block]:
                          f"{s.patches_mean:.2f} / {s.patches_max:.0f}",
                          f"{s.normal_force_mean_n / 1e3:.1f} ({s.normal_force_min_n / 1e3:.1f}–{s.normal_force_max_n / 1e3:.1f})",
                          f"{s.creepage_x_mean:+.2e}", f"{s.creepage_y_mean:+.2e}", f"{s.spin_mean_1pm:+.3f}",
-                         s.source])
+                         _wear_rate(baseline.get(s.wheel), s.rolling_radius_m), s.source])
     blocks: list[Block] = [Table(
         ["case", "wheel", "settled state: patches (region, contact angle, s on the wheel, N)",
-         "patches mean / max in runs", "N (kN) mean (min–max)", "ξx", "ξy", "spin (1/m)", "statistics from"],
+         "patches mean / max in runs", "N (kN) mean (min–max)", "ξx", "ξy", "spin (1/m)",
+         "mean wear, no OOR: µm/rev. (mm per 1000 km)", "statistics from"],
         rows, caption="Contact per wheel")]
     blocks.append(Text(
         "s is the lateral position on the wheel profile from the tape circle, + towards the field side "
         "(the flange lies at negative s; docs/conventions.md §1). Regions by contact angle δ: tread δ < 10°, "
         "flange root 10–45°, flange ≥ 45°. Run statistics are medians over the recording windows of the runs "
-        "(force-weighted mean creepages), from the runs in which the wheel carries no OOR itself when there are any.",
+        "(force-weighted mean creepages), from the runs in which the wheel carries no OOR itself when there are any. "
+        "Mean wear: the width-averaged depth per revolution of the baseline run without OOR (settled state), and the "
+        "radius loss it would give over 1000 km of this curve; E uses only its order-θ fluctuation, but the mean "
+        "is the check of the wear model's magnitude.",
         note=True))
     if patch_rows:
         blocks.append(Table(["case", "wheel", "patch", "region", "δ (°)", "s wheel (mm)", "s rail (mm)", "N (kN)",
@@ -283,6 +288,12 @@ def _contact_blocks(study: Study) -> list[Block]:
     if missing:
         blocks.append(Text(f"{missing} case(s) have no settled-state patch record in the store.", note=True))
     return blocks
+
+
+def _wear_rate(depth_m: float | None, radius_m: float) -> str:
+    if depth_m is None or not math.isfinite(radius_m):
+        return "not recorded"
+    return f"{1e6 * depth_m:.3g} ({contact_mod.wear_mm_per_1000_km(depth_m, radius_m):.3g})"
 
 
 def _is_speed_study(study: Study) -> bool:

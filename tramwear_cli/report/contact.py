@@ -32,7 +32,7 @@ FLANGE_MIN_DEG = 45.0
 
 WHEEL_COLUMNS = ["case_id", "wheel", "patches_mean", "patches_max", "normal_force_mean_n",
                  "normal_force_min_n", "normal_force_max_n", "creepage_x_mean", "creepage_y_mean",
-                 "spin_mean_1pm", "source"]
+                 "spin_mean_1pm", "rolling_radius_m", "source"]
 PATCH_COLUMNS = ["case_id", "wheel", "patch", "region", "contact_angle_deg", "s_wheel_mm", "s_rail_mm",
                  "normal_force_n", "semi_axis_a_mm", "semi_axis_b_mm", "max_pressure_mpa",
                  "creepage_x", "creepage_y", "spin_1pm"]
@@ -99,6 +99,28 @@ def settled_patches(path, case_id: str) -> pd.DataFrame | None:
                 "creepage_x": r[L.K_XI_X], "creepage_y": r[L.K_XI_Y], "spin_1pm": r[L.K_PHI],
             })
     return pd.DataFrame(out, columns=PATCH_COLUMNS)
+
+
+def baseline_wear_per_revolution(path) -> dict[str, float] | None:
+    """Mean wear depth per revolution (m) of each wheel in the no-OOR baseline run of the
+    settled state (``baseline_wear``: wheel × circumferential bins, per revolution), or None
+    when the settled file is absent or has no baseline record. The ETC uses only the
+    fluctuation at order θ; the mean is the wear rate itself, a plausibility check of the
+    wear model (DESIGN.md §2 step 4: "mean wear is irrelevant" to E, not to the engineer)."""
+    try:
+        with np.load(path) as data:
+            if "baseline_wear" not in data.files:
+                return None
+            wear = np.asarray(data["baseline_wear"], dtype=float)
+    except (FileNotFoundError, OSError, ValueError):
+        return None
+    return {wheel: float(np.mean(wear[w])) for w, wheel in enumerate(WHEEL_NAMES[: wear.shape[0]])}
+
+
+def wear_mm_per_1000_km(depth_per_revolution_m: float, rolling_radius_m: float) -> float:
+    """Radius loss (mm) over 1000 km at a mean depth per revolution: 1e6 m / (2π r)
+    revolutions (physics.md §6.1, one revolution rolls 2π r)."""
+    return 1e3 * depth_per_revolution_m * 1.0e6 / (2.0 * math.pi * rolling_radius_m)
 
 
 def describe_wheel(patches: pd.DataFrame | None, wheel: str) -> str:
