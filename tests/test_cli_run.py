@@ -171,3 +171,28 @@ def test_interrupt_leaves_only_complete_units_and_resume_finishes(tmp_path):
     finish = subprocess.run(cmd, env=env, cwd=tmp_path, capture_output=True, text=True, timeout=120)
     assert finish.returncode == 0, finish.stdout + finish.stderr
     assert f"24 units: 24 ok, 0 failed, 0 pending (this run: {24 - len(done)} run, {len(done)} skipped)" in finish.stdout
+
+
+def test_killed_run_leaves_a_resumable_store(tmp_path):
+    """SIGKILL (no clean-up at all): the lock dies with the process, unit files are complete,
+    and the next run removes temporaries and finishes the rest."""
+    store = tmp_path / "s"
+    env = dict(os.environ, TRAMWEAR_FAKE_SLEEP_S="0.2",
+               PYTHONPATH=os.pathsep.join([str(ROOT / "tests"), str(ROOT), os.environ.get("PYTHONPATH", "")]))
+    cmd = [sys.executable, "-m", "helpers.cli_with_fake_work", "run", str(SCENARIOS / "smoke.yaml"),
+           "--out", str(store), "--jobs", "1", "--orders", "1-12"]
+    proc = subprocess.Popen(cmd, env=env, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 60
+    while time.time() < deadline and len(list((store / "units").rglob("*.parquet"))) < 3:
+        time.sleep(0.05)
+    proc.kill()
+    proc.wait(30)
+    done = list((store / "units").rglob("*.parquet"))
+    assert 3 <= len(done) < 12
+    for path in done:
+        assert len(pd.read_parquet(path)) == 4
+    env["TRAMWEAR_FAKE_SLEEP_S"] = "0"
+    finish = subprocess.run(cmd, env=env, cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert finish.returncode == 0, finish.stdout + finish.stderr
+    assert "12 units: 12 ok, 0 failed, 0 pending" in finish.stdout
+    assert not [p for p in store.rglob("*") if ".tmp" in p.name]
