@@ -16,6 +16,7 @@ import typer
 
 from tramwear_cli.scenario import ScenarioError, format_orders, load_scenario, parse_orders
 from tramwear_cli.scenario.values import WHEEL_NAMES
+from tramwear_cli.study.executor import DEFAULT_JOBS
 
 EXIT_FAILED_UNITS = 1
 EXIT_USER_ERROR = 2
@@ -76,7 +77,7 @@ def run(
     file: Path = typer.Argument(..., help="Scenario YAML file.", show_default=False),
     out: Optional[Path] = typer.Option(None, "--out", help="Result store folder (default: results/<scenario name>, "
                                        "with the --set overrides appended to the name)."),
-    jobs: int = typer.Option(2, "--jobs", "-j", min=1, max=256, help="Worker processes (one numba thread each)."),
+    jobs: int = typer.Option(DEFAULT_JOBS, "--jobs", "-j", min=1, max=256, help="Worker processes (one numba thread each)."),
     orders: Optional[str] = typer.Option(None, "--orders", metavar="SPEC",
                                          help="Orders to run instead of the file's, e.g. 1-12 or 1-5,9."),
     wheels: Optional[str] = typer.Option(None, "--wheels", metavar="LIST",
