@@ -113,24 +113,45 @@ def test_adhesion_and_unloaded_elements_do_not_wear():
 
 
 def test_strip_average_and_position_of_maximum():
-    """depth = mean over strips of the strip sums; x_wear = mean over the wearing strips of
-    the x of each strip's maximum (strips without wear are left out of the x mean)."""
+    """depth = mean over strips of the strip sums; x_wear = average over the strips of the
+    x of each strip's maximum, weighted by the strip's wear, the maximum refined between
+    element centres by the parabola through it and its neighbours (at the ends of a strip
+    the element centre itself)."""
     nx, ny = 3, 4
     p = np.full(nx * ny, 0.5 * H)
     vs = np.full(nx * ny, 0.1)                        # K2
     slip = np.zeros(nx * ny)
     dx = np.full(nx * ny, 1e-3)
     xc = np.tile([1e-3, 0.0, -1e-3], ny)
-    slip[0 * nx + 0] = 1.0                            # strip 0: max at x = +1 mm
+    slip[0 * nx + 0] = 1.0                            # strip 0: max at the leading element, x = +1 mm
     slip[1 * nx + 1] = slip[1 * nx + 2] = 1.0         # strip 1: two elements wear ...
-    vs[1 * nx + 2] = 0.05                             # ... the trailing one less: max at x = 0
+    vs[1 * nx + 2] = 0.05                             # ... the trailing one less: interior maximum
     slip[3 * nx + 2] = 1.0                            # strip 3: max at x = −1 mm; strip 2: no wear
     res = patch_wear(p, vs, slip, dx, xc, nx, ny, V)
     dz = 3e-4 * 0.5 * H * 1e-3 / (V * H)
     per_strip = np.array([dz * 0.1, dz * 0.1 + dz * 0.05, 0.0, dz * 0.1])
     np.testing.assert_allclose(res.strip_depth_m, per_strip, rtol=1e-14)
     assert res.depth_m == pytest.approx(per_strip.mean(), rel=1e-14)
-    assert res.x_wear_m == pytest.approx((1e-3 + 0.0 - 1e-3) / 3, abs=1e-18)
+    # strip 1: parabola through (0, 0.1, 0.05) peaks t = 0.5*(0 - 0.05)/(0 - 0.2 + 0.05) = 1/6
+    # element behind the centre element
+    x1 = 0.0 - (1.0 / 6.0) * 1e-3
+    expected = (per_strip[0] * 1e-3 + per_strip[1] * x1 + per_strip[3] * -1e-3) / per_strip.sum()
+    assert res.x_wear_m == pytest.approx(expected, rel=1e-12)
+
+
+def test_position_of_maximum_moves_continuously():
+    """A smooth wear bump moving along a strip is tracked between element centres: the
+    reported position follows the bump's peak to a small fraction of an element instead of
+    jumping from centre to centre."""
+    nx = 10
+    h = 1e-3
+    xc = (nx / 2 - 0.5 - np.arange(nx)) * h
+    errors = []
+    for peak in np.linspace(-2.2e-3, 2.2e-3, 23):
+        vs = 0.05 + 0.04 * np.exp(-((xc - peak) / (2.5 * h)) ** 2)   # K2 everywhere
+        res = patch_wear(np.full(nx, 0.5 * H), vs, np.ones(nx), np.full(nx, h), xc, nx, 1, V)
+        errors.append(abs(res.x_wear_m - peak))
+    assert max(errors) < 0.1 * h
 
 
 def test_contract_kernel_equals_params_kernel_with_the_default_map(params_kernel):

@@ -37,7 +37,7 @@ from tramwear_cli.simulation.layout import (
     K_RADIUS, K_S_RAIL, K_S_WHEEL, K_SIZE, K_WEAR_DEPTH, K_X_LEAD, K_X_WEAR, K_XI_X, K_XI_Y,
     P_CLIMB_DISTANCE, P_DT, P_E_STAR, P_FLEX, P_FRIC_A, P_FRIC_B, P_HARDNESS, P_KA, P_KS,
     P_LOSS_TIME, P_METHOD, P_MU0, P_NADAL, P_POISSON, P_R0, P_SHEAR_MOD, P_SPEED,
-    P_SPIN_RATE, P_YAW_RATE,
+    P_SPIN_RATE, P_TREAD_MAX_ANGLE, P_YAW_RATE,
     S_COUNT, S_N_MAX, S_N_MIN, S_N_SUM, S_PATCH_MAX, S_PATCH_SUM, S_PHI_SUM, S_RADIUS_SUM,
     S_XI_X_SUM, S_XI_Y_SUM,
     STATUS_LOSS_OF_CONTACT, STATUS_NAN, STATUS_OK, STATUS_RUNAWAY, STATUS_WHEEL_CLIMB,
@@ -388,7 +388,9 @@ def integrate_kernel(q, v, t_start, n_steps, a0, AK, AC, Bw, rim_map, rim_centre
                     # Centre the swept interval on the angle at which the wear was evaluated
                     # (the end of the step), at the material angle of the wear position.
                     shift = rec[K_X_WEAR] / rec[K_RADIUS] + 0.5 * (beta[w] - bprev)
-                    if rec[K_WEAR_DEPTH] > 0.0:
+                    # Only the running surface (tread and flange root) carries the radius
+                    # deviation; wear of the flange flank does not change the rolling radius.
+                    if rec[K_WEAR_DEPTH] > 0.0 and abs(rec[K_DELTA]) <= par[P_TREAD_MAX_ANGLE]:
                         accumulate_arc_kernel(wear_bins[w], record_state[w, 0] + lo + shift,
                                               record_state[w, 0] + hi + shift, rec[K_WEAR_DEPTH])
                     nk = rec[K_NORMAL]

@@ -25,7 +25,8 @@ P_DT = 16            # time step, s
 P_NADAL = 17         # Nadal Y/Q limit of the flange
 P_CLIMB_DISTANCE = 18  # running distance over which Y/Q is averaged for the climb check, m
 P_LOSS_TIME = 19     # time without any contact at a wheel that ends the run, s
-P_SIZE = 20
+P_TREAD_MAX_ANGLE = 20  # patches with a larger contact angle wear the flange, not the radius, rad
+P_SIZE = 21
 
 # --- per-patch record (patch[w, k, ...]) ---------------------------------------------------
 K_NORMAL = 0         # normal force N, N

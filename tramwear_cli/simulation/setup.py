@@ -43,6 +43,15 @@ WHEEL_SEARCH_STEP_M = float(__import__("os").environ.get("TRAMWEAR_WHEEL_STEP_M"
 cost is proportional to the samples over the rail head; the deepest point of each patch is
 refined between samples, so 0.25 mm resolves even the ≈1 mm wide flange patch."""
 
+TREAD_MAX_CONTACT_ANGLE_RAD = math.radians(45.0)
+"""Patches with a larger contact angle are flange-flank contacts: their wear is not laid on
+the circumference. The OOR is a deviation of the rolling radius, which the tread and the
+flange root carry; flange-flank wear moves the flange face sideways and barely changes the
+rolling radius (physics.md §5.3 step 3: use the tread band). On the shipped profiles the
+1:20 tread has 3°, the 70° flank 70°, and the 10 mm root arc between them spans 3–70°:
+45° splits the root arc in the middle. At R = 60 m the outer wheel touches the flank (69°)
+and the tread (2°), far from the split."""
+
 LOSS_OF_CONTACT_S = 0.02
 """A wheel without any contact for longer than this ends the run (loss of contact)."""
 
@@ -156,6 +165,7 @@ def build_kernel_inputs(case: dict, params: TramParameters = DEFAULT_PARAMETERS)
     par[L.P_NADAL] = nadal_limit(FLANGE_ANGLE_RAD, friction.mu0)
     par[L.P_CLIMB_DISTANCE] = CLIMB_DISTANCE_M
     par[L.P_LOSS_TIME] = LOSS_OF_CONTACT_S
+    par[L.P_TREAD_MAX_ANGLE] = TREAD_MAX_CONTACT_ANGLE_RAD
 
     Minv = np.linalg.inv(model.M)
     rim_map = np.ascontiguousarray(model.rim_map, dtype=np.float64)

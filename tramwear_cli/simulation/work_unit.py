@@ -134,7 +134,7 @@ def settle_case(case: dict) -> SettledState:
     settled = run(inputs, relaxed.q, relaxed.v, n_half)
     _check(settled, "settling")
     residual = float(np.max(np.abs(settled.v[inputs.bounded != 0.0])))
-    baseline = _recording_run(inputs, settled.q, settled.v, None, 0)
+    baseline = _recording_run(inputs, settled.q, settled.v)
     _check(baseline, "baseline run")
     return SettledState(
         case_id=str(case.get("case_id", "")), q=settled.q, v=settled.v,
@@ -148,19 +148,23 @@ def _check(out: RunOutput, stage: str) -> None:
         raise SimulationFailure(f"{stage}: {out.reason}")
 
 
-def _recording_run(inputs: KernelInputs, q, v, wheel: int | None, order: int,
-                   amplitude_m: float = 0.0) -> RunOutput:
-    """Transient (with the OOR ramped in over its first half), then the recording window."""
+def _recording_run(inputs: KernelInputs, q, v, oor_amp=None, oor_order=None) -> RunOutput:
+    """Transient (with the OOR ramped in over its first half), then the recording window.
+    ``oor_amp``, ``oor_order``: (4,) amplitude (m) and order of the OOR of each wheel."""
     n_transient = int(round(inputs.transient_s / inputs.dt))
     n_record = recording_steps(inputs, inputs.revolutions)
-    amp = np.zeros(4)
-    orders = np.zeros(4)
-    if wheel is not None:
-        amp[wheel] = amplitude_m
-        orders[wheel] = order
-    return run(inputs, q, v, n_transient + n_record, oor_amp=amp, oor_order=orders,
+    return run(inputs, q, v, n_transient + n_record, oor_amp=oor_amp, oor_order=oor_order,
                ramp_s=0.5 * inputs.transient_s, record_from_step=n_transient,
                revolutions=inputs.revolutions)
+
+
+def oor_wear(case: dict, settled: SettledState, amplitudes_m, orders) -> tuple[np.ndarray, RunOutput]:
+    """Wear per revolution of every wheel (4, n_bins), OOR run minus baseline, for OOR of the
+    given (4,) amplitudes (m) and orders on the wheels at once (e.g. for superposition)."""
+    inputs = kernel_inputs(case)
+    out = _recording_run(inputs, settled.q, settled.v, np.asarray(amplitudes_m, dtype=float),
+                         np.asarray(orders, dtype=float))
+    return out.wear_per_revolution() - settled.baseline_wear, out
 
 
 STAT_COLUMNS = ("normal_force_mean_n", "normal_force_min_n", "normal_force_max_n",
@@ -194,9 +198,10 @@ def run_unit(case: dict, settled: SettledState, wheel: str, orders) -> pd.DataFr
     rows = []
     for order in orders:
         t0 = time.perf_counter()
-        out = _recording_run(inputs, settled.q, settled.v, w_exc, int(order), amplitude)
+        amp = np.zeros(4)
+        amp[w_exc] = amplitude
+        wear, out = oor_wear(case, settled, amp, np.full(4, float(order)))
         wall = time.perf_counter() - t0
-        wear = out.wear_per_revolution() - settled.baseline_wear
         sim_time = out.steps * inputs.dt
         for w, name in enumerate(WHEEL_NAMES):
             # Sampled at the bin centres, where the accumulated bin averages stand.

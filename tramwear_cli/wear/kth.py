@@ -197,8 +197,13 @@ def patch_wear_params_kernel(p, vs, slip, dx, xc, nx, ny, speed, hardness, param
 
     Returns (depth, x_wear, status): depth (m) = mean over the ny strips of the per-strip
     sum along the rolling direction (DESIGN.md §2 step 3; physics.md §5.3 step 2);
-    x_wear (m) = mean over the strips that wear of the xc of each strip's element of
-    maximum wear (0 when nothing wears). status 0 = ok, 1 = invalid input (then NaN, NaN).
+    x_wear (m) = average over the strips of the position of each strip's maximum wear,
+    weighted by the strip's wear (0 when nothing wears); the maximum is located between
+    element centres by the parabola through the largest element and its neighbours. Both
+    make x_wear move continuously with the contact state: a plain average of element
+    centres jumps whenever the maximum changes element or a strip starts wearing, and the
+    ETC (a linearisation) picks those jumps up as grid-dependent phase noise.
+    status 0 = ok, 1 = invalid input (then NaN, NaN).
     """
     n = nx * ny
     if (nx < 1 or ny < 1 or p.size != n or vs.size != n or slip.size != n or dx.size != n
@@ -208,32 +213,65 @@ def patch_wear_params_kernel(p, vs, slip, dx, xc, nx, ny, speed, hardness, param
     write = strip_depth.size == ny
     total = 0.0
     x_sum = 0.0
-    n_wearing = 0
     for j in range(ny):
         strip_sum = 0.0
         dz_max = 0.0
-        x_max = 0.0
+        i_max = -1
+        dz_prev = 0.0
+        dz_next = 0.0
         for i in range(nx):
             e = j * nx + i
             pe = p[e]
             if pe != pe or vs[e] != vs[e]:
                 return np.nan, np.nan, STATUS_INVALID_INPUT
+            dz = 0.0
             if slip[e] > 0.5 and pe > 0.0 and vs[e] > 0.0:
                 k = wear_coefficient_params_kernel(pe, vs[e], hardness, params)
                 dz = k * pe * vs[e] * (dx[e] / speed) / hardness
                 strip_sum += dz
-                if dz > dz_max:
-                    dz_max = dz
-                    x_max = xc[e]
+            if dz > dz_max:
+                dz_max = dz
+                i_max = i
+                dz_next = 0.0
+            if i == i_max + 1:
+                dz_next = dz
+            if i == i_max:
+                dz_prev = _element_wear_prev(i, j, nx, p, vs, slip, dx, speed, hardness, params)
         if write:
             strip_depth[j] = strip_sum
         total += strip_sum
-        if dz_max > 0.0:
-            x_sum += x_max
-            n_wearing += 1
+        if i_max >= 0:
+            # Position of the strip's maximum wear, refined between element centres by the
+            # parabola through the maximum and its neighbours (so it moves continuously with
+            # the contact state instead of jumping by whole elements), weighted by the strip's
+            # wear in the average over the strips (a strip that barely wears moves it little).
+            e = j * nx + i_max
+            x_max = xc[e]
+            if 0 < i_max < nx - 1:
+                den = dz_prev - 2.0 * dz_max + dz_next
+                if den < 0.0:
+                    t = 0.5 * (dz_prev - dz_next) / den
+                    if t > 0.5:
+                        t = 0.5
+                    elif t < -0.5:
+                        t = -0.5
+                    x_max -= t * dx[e]  # element index grows backwards (towards -x)
+            x_sum += strip_sum * x_max
     depth = total / ny
-    x_wear = x_sum / n_wearing if n_wearing > 0 else 0.0
+    x_wear = x_sum / total if total > 0.0 else 0.0
     return depth, x_wear, STATUS_OK
+
+
+@numba.njit(cache=True)
+def _element_wear_prev(i, j, nx, p, vs, slip, dx, speed, hardness, params):
+    """Wear depth of element i-1 of strip j (0 for the leading element)."""
+    if i == 0:
+        return 0.0
+    e = j * nx + i - 1
+    if slip[e] > 0.5 and p[e] > 0.0 and vs[e] > 0.0:
+        k = wear_coefficient_params_kernel(p[e], vs[e], hardness, params)
+        return k * p[e] * vs[e] * (dx[e] / speed) / hardness
+    return 0.0
 
 
 @numba.njit(cache=True)
