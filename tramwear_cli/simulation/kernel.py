@@ -420,3 +420,20 @@ def integrate_kernel(q, v, t_start, n_steps, a0, AK, AC, Bw, rim_map, rim_centre
             for f in range(K_SIZE):
                 last_patches[w, k, f] = patches[w, k, f]
     return status, step
+
+
+@njit(cache=True)
+def accelerations_kernel(q, v, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_dy, rail_dpsi,
+                         par, wear_params, nx, ny,
+                         w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2, acc):
+    """Accelerations ``acc`` (written) of the state (q, v) without OOR: the residual of the
+    steady-state equations (``simulation.steady``)."""
+    n = q.shape[0]
+    ne = nx * ny
+    _accelerations(q, v, 0.0, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_dy,
+                   rail_dpsi, np.zeros(n), np.zeros(4), np.zeros(4), np.zeros(4), 0.0, par,
+                   wear_params, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1,
+                   r_d2, np.zeros((MAX_PATCHES, N_SEARCH_FIELDS)),
+                   np.zeros((4, MAX_PATCHES, K_SIZE)), np.zeros(4, dtype=np.int64), np.zeros(6),
+                   np.zeros(6), np.zeros(6), np.zeros(ne), np.zeros(ne), np.zeros(ne),
+                   np.zeros(ne), np.zeros(ne), np.zeros(ne), np.zeros(4))

@@ -3,8 +3,9 @@
     settled = settle_case(case)                       # once per case
     rows = run_unit(case, settled, "front_outer", [1, 2, 3])
 
-``settle_case`` finds the steady curving state without OOR (a static estimate, then
-dynamic settling) and runs the baseline (no OOR) from it; ``run_unit`` runs, for each order,
+``settle_case`` finds the steady curving state without OOR (a static estimate, dynamic
+relaxation, Newton's method on the steady-state equations, a check in the true dynamics)
+and runs the baseline (no OOR) from it; ``run_unit`` runs, for each order,
 the same recording window with the OOR ``A0 cos(θβ)`` on the excited wheel and returns the
 circumferential wear of every wheel minus the baseline (DESIGN.md §2: subtracting the
 baseline removes transients and numerical noise that the OOR does not cause).
@@ -26,14 +27,20 @@ from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.kernel import MAX_PATCHES, N_SEARCH_FIELDS, F_A, F_B, search_contact_kernel
 from tramwear_cli.simulation.runs import RunOutput, recording_steps, run
 from tramwear_cli.simulation.setup import WHEEL_NAMES, KernelInputs, build_kernel_inputs
+from tramwear_cli.simulation.steady import steady_state
 
 SETTLE_EXTRA_DAMPING_1PS = 10.0
-"""Mass-proportional damping (1/s) added to every bounded coordinate during the first half of
-the settling time (dynamic relaxation): it critically damps the ≈1 Hz car-body modes so the
-curving state is reached in about a second; the second half runs the true dynamics."""
+"""Mass-proportional damping (1/s) added to every bounded coordinate during the dynamic
+relaxation towards the curving state (it damps the ≈1 Hz car-body modes)."""
 
-SETTLED_VELOCITY_TOL_MPS = 2.0e-3
-"""Largest rate of a bounded coordinate (m/s or rad/s) accepted as settled."""
+RELAXATION_S = 0.3
+"""Dynamic relaxation before Newton's method on the steady-state equations
+(``simulation.steady``) finds the steady state itself; ``solver.settle_s`` then runs the true
+dynamics from it (a check that the state is steady, and decay of what Newton left)."""
+
+NEWTON_ATTEMPTS = 4
+STEADY_RESIDUAL_TOL = 1.0e-3
+"""Largest acceleration (m/s², rad/s²) of a Newton result accepted as the steady state."""
 
 
 class SimulationFailure(Exception):
@@ -126,12 +133,23 @@ def settle_case(case: dict) -> SettledState:
     except (KeyError, ValueError) as exc:
         raise SimulationFailure(f"case could not be set up: {exc}") from exc
     q0 = static_estimate(inputs)
-    v0 = np.zeros_like(q0)
-    n_half = max(1, int(round(0.5 * inputs.settle_s / inputs.dt)))
     damping = SETTLE_EXTRA_DAMPING_1PS * inputs.bounded
-    relaxed = run(inputs, q0, v0, n_half, extra_damping=damping)
-    _check(relaxed, "settling (dynamic relaxation)")
-    settled = run(inputs, relaxed.q, relaxed.v, n_half)
+    n_relax = max(1, int(round(RELAXATION_S / inputs.dt)))
+    state = run(inputs, q0, np.zeros_like(q0), n_relax, extra_damping=damping)
+    _check(state, "settling (dynamic relaxation)")
+    q, v = state.q, state.v
+    for _ in range(NEWTON_ATTEMPTS):
+        q_try, v_try, newton_residual = steady_state(inputs, state.q, state.v)
+        if newton_residual < STEADY_RESIDUAL_TOL:
+            q, v = q_try, v_try
+            break
+        # Newton's basin is limited by contact patches that appear or vanish nearby: relax
+        # a little further and try again; without success keep the relaxed state.
+        state = run(inputs, state.q, state.v, n_relax // 3 + 1, extra_damping=damping)
+        _check(state, "settling (dynamic relaxation)")
+        q, v = state.q, state.v
+    n_dynamic = max(1, int(round(inputs.settle_s / inputs.dt)))
+    settled = run(inputs, q, v, n_dynamic)
     _check(settled, "settling")
     residual = float(np.max(np.abs(settled.v[inputs.bounded != 0.0])))
     baseline = _recording_run(inputs, settled.q, settled.v)

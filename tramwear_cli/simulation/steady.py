@@ -1,0 +1,86 @@
+"""Steady curving state by Newton's method on the equations of motion.
+
+In steady curving every coordinate of the track-following frame is at rest except the
+wheels' spin angles, which turn at constant rates. The unknowns are the coordinates ``q``
+and the spin rates; the equations are ``q'' = 0`` (the accelerations of the full nonlinear
+model, contact included) and, for spin angles coupled by a spring (solid axle), that the
+spring's wind-up does not change (``K[:, spin] · rate = 0``; empty for independently
+rotating wheels). The free spin angles themselves do not enter the forces; the least-squares
+Newton step leaves them where they are.
+
+Why: dynamic settling alone converges slowly through the car body's 0.6–1 Hz modes, and a
+linearisation point that still drifts makes E depend on the recording window.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from tramwear_cli.simulation.kernel import accelerations_kernel
+from tramwear_cli.simulation.setup import KernelInputs
+
+NEWTON_MAX_ITERATIONS = 30
+RESIDUAL_TOL = 1.0e-6
+"""Largest |acceleration| (m/s², rad/s²) accepted as steady."""
+
+
+def accelerations(inputs: KernelInputs, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    acc = np.zeros(inputs.model.n_dof)
+    accelerations_kernel(np.ascontiguousarray(q), np.ascontiguousarray(v), inputs.a0, inputs.AK,
+                         inputs.AC, inputs.Bw, inputs.rim_map, inputs.rim_centre, inputs.side,
+                         inputs.rail_dy, inputs.rail_dpsi, inputs.par, inputs.wear_params,
+                         inputs.nx, inputs.ny, *inputs.wheel_arrays, *inputs.rail_arrays, acc)
+    return acc
+
+
+def steady_state(inputs: KernelInputs, q0: np.ndarray, v0: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    """Newton iteration from (q0, v0); returns (q, v, largest residual acceleration)."""
+    model = inputs.model
+    spin = np.flatnonzero(inputs.bounded == 0.0)
+    n = model.n_dof
+    K_spin = model.K[:, spin]
+    scale_k = 1.0 / max(1.0, np.abs(np.diag(model.M)).max())
+
+    def unpack(x):
+        q = x[:n].copy()
+        v = np.zeros(n)
+        v[spin] = x[n:]
+        return q, v
+
+    def residual(x):
+        q, v = unpack(x)
+        return np.concatenate([accelerations(inputs, q, v), scale_k * (K_spin @ x[n:])])
+
+    # Start the spin rates from the rims' rolling rates: the rim-on-rubber torsion oscillates
+    # during settling, and dropping its rate while keeping the hub's would change the rims'
+    # rolling speed and so their longitudinal creep by far more than the equilibrium error.
+    rates0 = np.zeros(len(spin))
+    for w, s in enumerate(np.asarray(model.spin_dofs, dtype=int)):
+        rates0[list(spin).index(s)] = (inputs.rim_map[w, 4] @ v0) / inputs.rim_map[w, 4, s]
+    x = np.concatenate([q0, rates0])
+    r = residual(x)
+    merit = float(r @ r)
+    steps = np.concatenate([np.full(n, 1.0e-7), np.full(len(spin), 1.0e-5)])
+    for _ in range(NEWTON_MAX_ITERATIONS):
+        if np.abs(r).max() < RESIDUAL_TOL:
+            break
+        J = np.empty((len(r), len(x)))
+        for j in range(len(x)):
+            xp = x.copy()
+            xp[j] += steps[j]
+            J[:, j] = (residual(xp) - r) / steps[j]
+        dx = np.linalg.lstsq(J, -r, rcond=1e-12)[0]
+        alpha = 1.0
+        while alpha > 1.0 / 256.0:  # backtracking on the sum of squares
+            x_try = x + alpha * dx
+            r_try = residual(x_try)
+            if float(r_try @ r_try) < merit:
+                break
+            alpha *= 0.5
+        else:
+            break
+        x, r = x_try, r_try
+        merit = float(r @ r)
+    norm = np.abs(r).max()
+    q, v = unpack(x)
+    return q, v, float(norm)
