@@ -156,15 +156,21 @@ def draw_etc(table: pd.DataFrame, *, normalize: str, title: str, path: Path, par
     return written
 
 
+DOMINANT_FRACTION = 0.05
+"""Growing peaks smaller than this fraction of the curve's largest |E| are not listed as dominant."""
+
+
 def dominant_orders(table: pd.DataFrame, parameters: Sequence[str], top: int = 3) -> pd.DataFrame:
-    """The ``top`` growing peaks (largest positive E) of every curve (case × wheel);
-    ``at_edge`` flags a peak at the first or last order run (the true peak may lie outside)."""
+    """The ``top`` growing peaks (largest positive E, at least ``DOMINANT_FRACTION`` of the
+    curve's max |E|) of every curve (case × wheel); ``at_edge`` flags a peak at the first or
+    last order run (the true peak may lie outside)."""
     etc = etc_module()
     out = []
     ok = table[table["status"] == "ok"]
     for (case_id, wheel), curve in ok.groupby(["case_id", "wheel"], sort=False):
-        features = etc.find_features(curve["order"].to_numpy(float), curve["frequency_hz"].to_numpy(float),
-                                     curve["evolution_tendency"].to_numpy(float))
+        e = curve["evolution_tendency"].to_numpy(float)
+        features = etc.find_features(curve["order"].to_numpy(float), curve["frequency_hz"].to_numpy(float), e,
+                                     threshold=DOMINANT_FRACTION * float(np.nanmax(np.abs(e))))
         peaks = sorted(features.positive_peaks, key=lambda f: f.value, reverse=True)[:top]
         for peak in peaks:
             row = {"scenario": curve["scenario"].iloc[0], "case_id": case_id}
