@@ -196,3 +196,13 @@ def test_killed_run_leaves_a_resumable_store(tmp_path):
     assert finish.returncode == 0, finish.stdout + finish.stderr
     assert "12 units: 12 ok, 0 failed, 0 pending" in finish.stdout
     assert not [p for p in store.rglob("*") if ".tmp" in p.name]
+
+
+def test_a_dying_worker_is_reported_without_traceback(tmp_path, fake, monkeypatch):
+    monkeypatch.setenv("TRAMWEAR_FAKE_CRASH_ORDER", "12")
+    result = invoke("run", SCENARIOS / "smoke.yaml", "--out", tmp_path / "s", "--jobs", "2")
+    assert result.exit_code == 1
+    assert "a worker process died" in result.output and "run the same command again to resume" in result.output
+    assert json.loads((tmp_path / "s" / "manifest.json").read_text())["status"] == "error"
+    monkeypatch.delenv("TRAMWEAR_FAKE_CRASH_ORDER")
+    assert invoke("run", SCENARIOS / "smoke.yaml", "--out", tmp_path / "s", "--jobs", "1").exit_code == 0

@@ -10,6 +10,7 @@ and the initial deviation as point values at the bin centres 2π(k+½)/N.
 Behaviour switches (environment variables, inherited by spawned workers):
 ``TRAMWEAR_FAKE_FAIL_ORDERS`` comma list of orders whose units fail;
 ``TRAMWEAR_FAKE_FAIL_SETTLE`` a flexibility (A-D) whose cases fail to settle;
+``TRAMWEAR_FAKE_CRASH_ORDER`` an order whose unit kills its process;
 ``TRAMWEAR_FAKE_SLEEP_S`` seconds each unit sleeps; ``TRAMWEAR_FAKE_LOG_DIR`` a folder
 that receives one file per call (to count settle and unit calls).
 """
@@ -86,6 +87,8 @@ def run_unit(case: dict, settled: SettledState, wheel: str, orders: list[int]) -
     _log("unit")
     assert settled.case_id == case["case_id"]
     time.sleep(float(os.environ.get("TRAMWEAR_FAKE_SLEEP_S", "0")))
+    if str(orders[0]) == os.environ.get("TRAMWEAR_FAKE_CRASH_ORDER"):
+        os._exit(1)  # a worker dying hard, as on a segfault or the OOM killer
     fail = {int(x) for x in os.environ.get("TRAMWEAR_FAKE_FAIL_ORDERS", "").split(",") if x}
     n = case["solver"]["circumferential_bins"]
     centres = 2.0 * np.pi * (np.arange(n) + 0.5) / n

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import inspect
 import sys
+from concurrent.futures.process import BrokenProcessPool
 from enum import Enum
 from pathlib import Path
 from typing import List, Optional
@@ -126,6 +127,10 @@ def run(
         raise _fail(str(exc)) from None
     except WorkUnavailable as exc:
         raise _fail(str(exc), code=EXIT_FAILED_UNITS) from None
+    except BrokenProcessPool:
+        raise _fail(f"a worker process died (out of memory, or a crash in compiled code); {store.root} keeps "
+                    "the complete units: run the same command again to resume, or with --jobs 1 to see "
+                    "the crash", code=EXIT_FAILED_UNITS) from None
 
     counts = summary.counts
     typer.echo(
