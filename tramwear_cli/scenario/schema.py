@@ -107,20 +107,25 @@ class ExcitationModel(_Section):
 
 
 class SolverModel(_Section):
-    """Numerical settings (provisional defaults, to be tuned by the simulation layer)."""
+    """Numerical settings. Defaults chosen by the convergence study of the simulation layer
+    (benchmarks/convergence.py, R = 60 m case D; figures in docs/simulation.md)."""
 
-    time_step_s: Number = Field(2.0e-5, gt=0.0, le=1.0e-3)
-    """Integrator time step (s)."""
-    fastsim_grid: tuple[Annotated[Integer, Field(ge=2, le=100)], Annotated[Integer, Field(ge=2, le=100)]] = (10, 10)
-    """FASTSIM elements [nx along the rolling direction, ny across]."""
-    settle_s: Number = Field(1.5, ge=0.0, le=60.0)
-    """Time to settle the curving state without OOR (s)."""
-    transient_s: Number = Field(0.3, ge=0.0, le=60.0)
-    """Time after switching the OOR on before wear is recorded (s)."""
-    revolutions: Integer = Field(3, ge=1, le=100)
-    """Wheel revolutions over which the wear is accumulated and averaged."""
+    time_step_s: Number = Field(4.0e-5, gt=0.0, le=1.0e-3)
+    """Integrator time step (s). Halving 5e-5 s changed E by 4.1 % of max |E|."""
+    fastsim_grid: tuple[Annotated[Integer, Field(ge=2, le=100)], Annotated[Integer, Field(ge=2, le=100)]] = (20, 10)
+    """FASTSIM elements [nx along the rolling direction, ny across]. E's amplitude converges to
+    first order in nx (6 % below the 40×40 value at nx = 20, 12 % at nx = 10), the normalised
+    ETC to 1.5 %; ny hardly matters."""
+    settle_s: Number = Field(0.3, ge=0.0, le=60.0)
+    """True dynamics run from the Newton steady state before the OOR is applied (s): a check
+    that the state is steady (the steady state itself does not depend on it)."""
+    transient_s: Number = Field(0.2, ge=0.0, le=60.0)
+    """Time after switching the OOR on (ramped in over its first half) before wear is recorded
+    (s). 0.2 → 0.4 s changed E by 0.2 %."""
+    revolutions: Integer = Field(2, ge=1, le=100)
+    """Wheel revolutions over which the wear is accumulated and averaged. 2 → 4 changed E by 0.2 %."""
     circumferential_bins: Integer = Field(720, ge=8, le=100_000)
-    """Bins of the circumferential wear grid β_k = 2πk/n_bins."""
+    """Bins of the circumferential wear grid; bin k covers [2πk/n, 2π(k+1)/n) of material angle."""
 
 
 class CaseModel(_Section):
