@@ -5,6 +5,7 @@ from pathlib import Path
 import pytest
 
 from tramwear_cli.scenario import ScenarioError, load_scenario, scenario_from_dict
+from tramwear_cli.scenario.schema import SolverModel
 from tramwear_cli.track.speed import curving_speed_mps
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
@@ -40,7 +41,7 @@ def test_defaults_fill_an_empty_base():
     assert set(d) == {"track", "operation", "vehicle", "contact", "excitation", "solver", "case_id"}
     assert d["operation"]["lateral_acceleration_mps2"] == 0.65
     assert d["operation"]["speed_mps"] == pytest.approx(curving_speed_mps(60.0, 0.65))
-    assert d["solver"]["fastsim_grid"] == [10, 10]
+    assert d["solver"]["fastsim_grid"] == list(SolverModel().fastsim_grid)  # a list, as YAML gives it
     assert d["excitation"]["amplitude_m"] == 1.0e-6
 
 
