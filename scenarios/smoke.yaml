@@ -1,5 +1,5 @@
 # Smoke test for CI and a first try: the r60 baseline with a few orders, one excited wheel
-# and a short run. Its numbers are not converged; use scenarios/r60.yaml for results.
+# and a short run (one revolution). Its numbers are not converged; use scenarios/r60.yaml for results.
 name: smoke
 description: Few orders, short settling and one revolution; checks that the chain runs.
 base:
@@ -8,4 +8,4 @@ base:
   vehicle:    {flexibility: D, wheelset: irw}
   contact:    {friction: I}
   excitation: {orders: [3, 12, 25], wheels: [front_outer]}
-  solver:     {settle_s: 0.5, transient_s: 0.1, revolutions: 1}
+  solver:     {transient_s: 0.1, revolutions: 1}
