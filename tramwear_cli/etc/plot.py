@@ -241,7 +241,7 @@ def plot_etc(frame: pd.DataFrame, *, curve_by: str | Sequence[str] | None = None
                 ax.set_ylim(-1.12, 1.12)
             if ratios:
                 r = np.asarray(ratios)
-                if np.all(np.isfinite(r)) and np.ptp(r) <= 1e-9 * abs(r.mean()):
+                if np.all(np.isfinite(r)) and np.ptp(r) <= 1e-3 * abs(r.mean()):  # 0.1 %: invisible on an axis
                     ratio = float(r.mean())
                     if x == "frequency_hz":
                         sec = ax.secondary_xaxis("top", functions=(lambda f, k=ratio: f / k, lambda o, k=ratio: o * k))
