@@ -8,7 +8,7 @@ Both use a shortened recording window (the premises do not depend on its length)
 import numpy as np
 import pytest
 
-from tramwear_cli.etc import evolution_tendency, harmonic_deviation
+from tramwear_cli.etc import evolution_tendency, fourier_coefficient, harmonic_deviation
 from tramwear_cli.scenario import load_scenario
 from tramwear_cli.simulation.work_unit import oor_wear, settle_case
 
@@ -16,8 +16,8 @@ SHORT = ["solver.time_step_s=5e-5", "solver.settle_s=1.0", "solver.revolutions=2
 ORDERS = (3, 17, 30)
 
 SUPERPOSITION_TOLERANCE = 0.02
-"""Largest difference between the wear of the combined run and the sum of the single runs,
-relative to the largest single-run wear fluctuation."""
+"""Largest difference between the order-θ wear coefficients of the combined run and the sum
+of the single runs, relative to the largest single-run coefficient."""
 
 
 @pytest.fixture(scope="module")
@@ -47,6 +47,8 @@ def test_evolution_tendency_does_not_depend_on_amplitude(settled_r60, order):
 
 @pytest.mark.slow
 def test_wear_from_two_excited_wheels_superposes(settled_r60):
+    """OOR on both front wheels at once: each wheel's wear at the order (the Fourier
+    coefficient the ETC uses) is the sum of those caused by each wheel's OOR alone."""
     case, settled = settled_r60
     order = 17
     a = np.array([1e-6, 0.0, 0.0, 0.0])
@@ -55,5 +57,8 @@ def test_wear_from_two_excited_wheels_superposes(settled_r60):
     wa, _ = oor_wear(case, settled, a, orders)
     wb, _ = oor_wear(case, settled, b, orders)
     wab, _ = oor_wear(case, settled, a + b, orders)
-    scale = max(np.ptp(wa), np.ptp(wb))
-    assert np.max(np.abs(wab - (wa + wb))) < SUPERPOSITION_TOLERANCE * scale
+    ca, cb, cab = (np.array([fourier_coefficient(w, order) for w in x]) for x in (wa, wb, wab))
+    scale = np.abs(np.concatenate([ca, cb])).max()
+    error = np.abs(cab - (ca + cb)).max() / scale
+    print(f"superposition error at order {order}: {100 * error:.2f} % of the largest coefficient")
+    assert error < SUPERPOSITION_TOLERANCE
