@@ -59,10 +59,11 @@ F_X_LEAD = _search.P_X
 F_Y_REL = _search.P_Y
 F_Z_REL = _search.P_Z
 
+
 @njit(cache=True)
 def wheel_contact_kernel(disp, vel, side, centre, rail_dy, rail_dpsi, beta, oor_amp, oor_order,
-                         par, wear_params, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
-                         search_out, patch, wrench, p, q, vs, slip, dx, xc):
+                         par, wear_params, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2,
+                         r_s0, r_ds, r_z, r_d1, r_d2, search_out, patch, wrench, p, q, vs, slip, dx, xc):
     """Contact of one wheel (rim) with its rail.
 
     disp, vel: the rim's small displacement and its rate, [ux, uy, uz, rx, ry, rz] in the
@@ -284,6 +285,7 @@ def integrate_kernel(q, v, t_start, n_steps, a0, AK, AC, Bw, rim_map, rim_centre
     dx = np.zeros(ne)
     xc = np.zeros(ne)
     beta = np.zeros(4)
+    beta_prev = np.zeros(4)
     no_contact_steps = np.zeros(4, dtype=np.int64)
     loss_limit = int(par[P_LOSS_TIME] / dt) + 1
     # Y/Q is averaged exponentially over the climb distance (EN 14363 uses 2 m).
@@ -302,10 +304,8 @@ def integrate_kernel(q, v, t_start, n_steps, a0, AK, AC, Bw, rim_map, rim_centre
         for i in range(n):
             vh[i] = v[i] + 0.5 * dt * acc[i]
             q[i] += dt * vh[i]
-        beta_prev0 = beta[0]
-        beta_prev1 = beta[1]
-        beta_prev2 = beta[2]
-        beta_prev3 = beta[3]
+        for w in range(4):
+            beta_prev[w] = beta[w]
         _accelerations(q, vh, t, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_dy,
                        rail_dpsi, extra_damping, spin_row0, oor_amp, oor_order, ramp_time, par,
                        wear_params, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
@@ -358,14 +358,7 @@ def integrate_kernel(q, v, t_start, n_steps, a0, AK, AC, Bw, rim_map, rim_centre
             for w in range(4):
                 if record_state[w, 2] != 0.0:
                     continue
-                if w == 0:
-                    bprev = beta_prev0
-                elif w == 1:
-                    bprev = beta_prev1
-                elif w == 2:
-                    bprev = beta_prev2
-                else:
-                    bprev = beta_prev3
+                bprev = beta_prev[w]
                 if record_state[w, 1] == 0.0:
                     record_state[w, 0] = bprev
                     record_state[w, 1] = 1.0
