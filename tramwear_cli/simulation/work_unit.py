@@ -99,11 +99,10 @@ def kernel_inputs(case: dict) -> KernelInputs:
 def static_estimate(inputs: KernelInputs) -> np.ndarray:
     """Linear static estimate of the loaded state: K q = f_const with every rim held by
     penalty springs at its rail — vertically by the secant Hertz stiffness at the static wheel
-    load (so the rims start at the static penetration), laterally and in yaw softly at the
-    rail's position and direction. It places the sprung masses near their curving equilibrium
-    so that dynamic settling only has to resolve the wheel–rail part."""
+    load (so the rims start at the static penetration) and laterally, softly, at the rail's
+    position. It places the sprung masses near their curving equilibrium before the dynamic
+    relaxation and Newton's method resolve the wheel–rail part."""
     model = inputs.model
-    n = model.n_dof
     out = np.zeros((MAX_PATCHES, N_SEARCH_FIELDS))
     par = inputs.par
     k_found = search_contact_kernel(*inputs.wheel_arrays, *inputs.rail_arrays, par[L.P_R0],
@@ -117,7 +116,7 @@ def static_estimate(inputs: KernelInputs) -> np.ndarray:
     for w in range(4):
         T = inputs.rim_map[w]
         k = np.array([1.0e7, 1.0e7, k_vertical, 0.0, 0.0, 0.0])
-        anchor = np.array([0.0, inputs.rail_dy[w], -pen, 0.0, 0.0, inputs.rail_dpsi[w]])
+        anchor = np.array([0.0, inputs.rail_dy[w], -pen, 0.0, 0.0, 0.0])
         K += T.T @ (k[:, None] * T)
         f += T.T @ (k * anchor)
     free = inputs.bounded == 0.0
