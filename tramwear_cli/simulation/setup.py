@@ -19,15 +19,16 @@ from tramwear_cli.profiles import load_rail_profile, load_wheel_profile
 from tramwear_cli.profiles.geometry import HALF_CONTACT_SPACING_M
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.track.curve import rail_offsets
-from tramwear_cli.vehicle import DEFAULT_PARAMETERS, TramParameters, VehicleModel, build_vehicle_model
+from tramwear_cli.vehicle import DEFAULT_PARAMETERS, WHEELS, TramParameters, VehicleModel, build_vehicle_model
+from tramwear_cli.vehicle.modes import STEEL_POISSON, STEEL_YOUNG_MODULUS_PA
 from tramwear_cli.wear import DEFAULT_HARDNESS_PA
 from tramwear_cli.wear.kth import DEFAULT_WEAR_MAP, WearMap
 
-WHEEL_NAMES = ("front_outer", "front_inner", "rear_outer", "rear_inner")
+WHEEL_NAMES = WHEELS
 
-YOUNG_MODULUS_PA = 210.0e9
-POISSON_RATIO = 0.30
-"""Wheel and rail steel (tram-data.md §12.1; physics.md §1.5)."""
+YOUNG_MODULUS_PA = STEEL_YOUNG_MODULUS_PA
+POISSON_RATIO = STEEL_POISSON
+"""Wheel and rail steel, as in the vehicle model (tram-data.md §12.1; physics.md §1.5)."""
 SHEAR_MODULUS_PA = YOUNG_MODULUS_PA / (2.0 * (1.0 + POISSON_RATIO))
 E_STAR_PA = contact_modulus(YOUNG_MODULUS_PA, POISSON_RATIO)
 
@@ -38,7 +39,7 @@ CLIMB_DISTANCE_M = 2.0
 """Running distance over which Y/Q is averaged for the wheel-climb check (the 2 m window of
 EN 14363's flange-climbing assessment)."""
 
-WHEEL_SEARCH_STEP_M = float(__import__("os").environ.get("TRAMWEAR_WHEEL_STEP_M", "0.25e-3"))
+WHEEL_SEARCH_STEP_M = 0.25e-3
 """Lateral step of the wheel-profile samples that the contact search scans (m). The search
 cost is proportional to the samples over the rail head; the deepest point of each patch is
 refined between samples, so 0.25 mm resolves even the ≈1 mm wide flange patch."""
