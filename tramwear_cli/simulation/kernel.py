@@ -164,8 +164,14 @@ def wheel_contact_kernel(disp, vel, side, centre, rail_dy, rail_dpsi, beta, oor_
             fx_fs, fy_fs, mz = fastsim_kernel(a, b, normal, G, c11, c22, c23, mu, 0.0, 0.0, V,
                                               flex, xi_x, xi_y, phi, nx, ny,
                                               p, q, vs, slip, dx, xc)
-        depth, x_wear, _ = patch_wear_params_kernel(p, vs, slip, dx, xc, nx, ny, V, par[P_HARDNESS],
-                                                    wear_params, p[0:0])  # no per-strip output
+        depth = 0.0
+        x_wear = 0.0
+        # Only the running surface (tread and flange root) carries the radius deviation;
+        # wear of the flange flank does not change the rolling radius and is not evaluated.
+        if abs(delta) <= par[P_TREAD_MAX_ANGLE]:
+            depth, x_wear, _ = patch_wear_params_kernel(p, vs, slip, dx, xc, nx, ny, V,
+                                                        par[P_HARDNESS], wear_params,
+                                                        p[0:0])  # no per-strip output
 
         # Force of the rail on the wheel (frame axes) and its moment about the rim centre.
         Fx = fx
@@ -381,9 +387,7 @@ def integrate_kernel(q, v, t_start, n_steps, a0, AK, AC, Bw, rim_map, rim_centre
                     # Centre the swept interval on the angle at which the wear was evaluated
                     # (the end of the step), at the material angle of the wear position.
                     shift = rec[K_X_WEAR] / rec[K_RADIUS] + 0.5 * (beta[w] - bprev)
-                    # Only the running surface (tread and flange root) carries the radius
-                    # deviation; wear of the flange flank does not change the rolling radius.
-                    if rec[K_WEAR_DEPTH] > 0.0 and abs(rec[K_DELTA]) <= par[P_TREAD_MAX_ANGLE]:
+                    if rec[K_WEAR_DEPTH] > 0.0:  # running-surface patches only (see above)
                         accumulate_arc_kernel(wear_bins[w], record_state[w, 0] + lo + shift,
                                               record_state[w, 0] + hi + shift, rec[K_WEAR_DEPTH])
                     nk = rec[K_NORMAL]
