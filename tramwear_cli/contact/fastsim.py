@@ -95,6 +95,7 @@ def fastsim_kernel(a, b, normal_force, G, C11, C22, C23, mu0, fric_A, fric_B, sp
         w_prev = 0.0
         e_prev = 1.0
         gx = rx - rs * y
+        v_per_step = 2.0 * speed / h  # speed / step; the first step is half an element
         for i in range(nx):
             x = aj - (i + 0.5) * h
             step = x_prev - x
@@ -113,10 +114,11 @@ def fastsim_kernel(a, b, normal_force, G, C11, C22, C23, mu0, fric_A, fric_B, sp
                 q[k] = qs
                 w_prev = 0.0
             else:
+                inv_qs = 1.0 / qs
                 lx = L1 * qsx
                 ly = L2 * qsy
-                leff = math.sqrt(lx * lx + ly * ly) / qs
-                cw = speed * leff / step  # slip velocity per unit traction excess (m/s/Pa)
+                leff = math.sqrt(lx * lx + ly * ly) * inv_qs
+                cw = v_per_step * leff  # slip velocity per unit traction excess (m/s/Pa)
                 mu = mu0
                 if vel_dep:
                     # Newton on f(w) = w - cw (qs - mu(w) pn), f' = 1 + cw pn mu'(w) > 0,
@@ -155,7 +157,7 @@ def fastsim_kernel(a, b, normal_force, G, C11, C22, C23, mu0, fric_A, fric_B, sp
                     mu = c_mu * e + mu_inf
                     e_prev = e
                 bound = mu * pn
-                scale = bound / qs
+                scale = bound * inv_qs
                 qx = qsx * scale
                 qy = qsy * scale
                 slip[k] = 1.0
@@ -170,6 +172,7 @@ def fastsim_kernel(a, b, normal_force, G, C11, C22, C23, mu0, fric_A, fric_B, sp
             fy -= qy * area
             mz -= (x * qy - y * qx) * area
             x_prev = x
+            v_per_step = speed / h
     return fx, fy, mz
 
 

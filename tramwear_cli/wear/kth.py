@@ -217,26 +217,28 @@ def patch_wear_params_kernel(p, vs, slip, dx, xc, nx, ny, speed, hardness, param
         strip_sum = 0.0
         dz_max = 0.0
         i_max = -1
-        dz_prev = 0.0
-        dz_next = 0.0
+        dz_prev = 0.0   # wear of the element before the maximum
+        dz_next = 0.0   # wear of the element after the maximum
+        dz_last = 0.0   # wear of the previous element
         for i in range(nx):
             e = j * nx + i
             pe = p[e]
-            if pe != pe or vs[e] != vs[e]:
+            ve = vs[e]
+            if pe != pe or ve != ve:
                 return np.nan, np.nan, STATUS_INVALID_INPUT
             dz = 0.0
-            if slip[e] > 0.5 and pe > 0.0 and vs[e] > 0.0:
-                k = wear_coefficient_params_kernel(pe, vs[e], hardness, params)
-                dz = k * pe * vs[e] * (dx[e] / speed) / hardness
+            if slip[e] > 0.5 and pe > 0.0 and ve > 0.0:
+                k = wear_coefficient_params_kernel(pe, ve, hardness, params)
+                dz = k * pe * ve * (dx[e] / speed) / hardness
                 strip_sum += dz
             if dz > dz_max:
                 dz_max = dz
                 i_max = i
+                dz_prev = dz_last
                 dz_next = 0.0
-            if i == i_max + 1:
+            elif i == i_max + 1:
                 dz_next = dz
-            if i == i_max:
-                dz_prev = _element_wear_prev(i, j, nx, p, vs, slip, dx, speed, hardness, params)
+            dz_last = dz
         if write:
             strip_depth[j] = strip_sum
         total += strip_sum
@@ -260,18 +262,6 @@ def patch_wear_params_kernel(p, vs, slip, dx, xc, nx, ny, speed, hardness, param
     depth = total / ny
     x_wear = x_sum / total if total > 0.0 else 0.0
     return depth, x_wear, STATUS_OK
-
-
-@numba.njit(cache=True)
-def _element_wear_prev(i, j, nx, p, vs, slip, dx, speed, hardness, params):
-    """Wear depth of element i-1 of strip j (0 for the leading element)."""
-    if i == 0:
-        return 0.0
-    e = j * nx + i - 1
-    if slip[e] > 0.5 and p[e] > 0.0 and vs[e] > 0.0:
-        k = wear_coefficient_params_kernel(p[e], vs[e], hardness, params)
-        return k * p[e] * vs[e] * (dx[e] / speed) / hardness
-    return 0.0
 
 
 @numba.njit(cache=True)
