@@ -62,7 +62,7 @@ F_Z_REL = _search.P_Z
 
 @njit(cache=True)
 def wheel_contact_kernel(disp, vel, side, centre, rail_dy, rail_dpsi, beta, oor_amp, oor_order,
-                         par, wear_params, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2,
+                         par, wear_params, with_wear, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2,
                          r_s0, r_ds, r_z, r_d1, r_d2, search_out, patch, wrench, p, q, vs, slip, dx, xc):
     """Contact of one wheel (rim) with its rail.
 
@@ -72,7 +72,8 @@ def wheel_contact_kernel(disp, vel, side, centre, rail_dy, rail_dpsi, beta, oor_
     track centre line at the wheel (``track.curve.rail_offsets``); beta: rolling angle of
     the rim (rad) at this instant; oor_amp (m), oor_order: the radius deviation
     ``oor_amp·cos(oor_order·beta_c)`` at the material angle ``beta_c = beta + x/r`` of each
-    contact point (docs/conventions.md §3).
+    contact point (docs/conventions.md §3). with_wear: evaluate the KTH wear of the patches
+    (only needed while wear is recorded; it does not act on the dynamics).
 
     Fills ``patch[k, K_*]`` for every patch and ``wrench`` (force and moment of the rail on
     the rim about its centre, track frame) and returns the number of patches.
@@ -168,7 +169,7 @@ def wheel_contact_kernel(disp, vel, side, centre, rail_dy, rail_dpsi, beta, oor_
         x_wear = 0.0
         # Only the running surface (tread and flange root) carries the radius deviation;
         # wear of the flange flank does not change the rolling radius and is not evaluated.
-        if abs(delta) <= par[P_TREAD_MAX_ANGLE]:
+        if with_wear and abs(delta) <= par[P_TREAD_MAX_ANGLE]:
             depth, x_wear, _ = patch_wear_params_kernel(p, vs, slip, dx, xc, nx, ny, V,
                                                         par[P_HARDNESS], wear_params,
                                                         p[0:0])  # no per-strip output
@@ -210,8 +211,8 @@ def wheel_contact_kernel(disp, vel, side, centre, rail_dy, rail_dpsi, beta, oor_
 
 @njit(cache=True)
 def _accelerations(q, v, t, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_dy, rail_dpsi,
-                   extra_damping, spin_row0, oor_amp, oor_order, ramp_time, par, wear_params, nx, ny,
-                   w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
+                   extra_damping, spin_row0, oor_amp, oor_order, ramp_time, par, wear_params, with_wear,
+                   nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
                    search_out, patches, n_patches, wrench, disp, vel, p, qq, vs, slip, dx, xc,
                    beta):
     """acc = M^-1 (f_const - K q - C v + contact) - extra_damping * v; fills the patches of
@@ -239,7 +240,7 @@ def _accelerations(q, v, t, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail
         beta[w] = par[P_SPIN_RATE] * t + disp[4] - spin_row0[w]
         n_patches[w] = wheel_contact_kernel(
             disp, vel, side[w], rim_centre[w], rail_dy[w], rail_dpsi[w], beta[w],
-            ramp * oor_amp[w], oor_order[w], par, wear_params, nx, ny,
+            ramp * oor_amp[w], oor_order[w], par, wear_params, with_wear, nx, ny,
             w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
             search_out, patches[w], wrench, p, qq, vs, slip, dx, xc)
         for i in range(n):
@@ -300,8 +301,8 @@ def integrate_kernel(q, v, t_start, n_steps, a0, AK, AC, Bw, rim_map, rim_centre
 
     _accelerations(q, v, t_start, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_dy,
                    rail_dpsi, extra_damping, spin_row0, oor_amp, oor_order, ramp_time, par,
-                   wear_params, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
-                   search_out, patches, n_patches, wrench, disp, vel, p, qq, vs, slip, dx, xc,
+                   wear_params, False, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1,
+                   r_d2, search_out, patches, n_patches, wrench, disp, vel, p, qq, vs, slip, dx, xc,
                    beta)
     status = STATUS_OK
     step = 0
@@ -312,11 +313,13 @@ def integrate_kernel(q, v, t_start, n_steps, a0, AK, AC, Bw, rim_map, rim_centre
             q[i] += dt * vh[i]
         for w in range(4):
             beta_prev[w] = beta[w]
+        # Wear only where it is recorded (it does not act on the dynamics).
+        with_wear = record_revolutions > 0 and step + 1 >= record_from_step
         _accelerations(q, vh, t, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_dy,
                        rail_dpsi, extra_damping, spin_row0, oor_amp, oor_order, ramp_time, par,
-                       wear_params, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
-                       search_out, patches, n_patches, wrench, disp, vel, p, qq, vs, slip, dx,
-                       xc, beta)
+                       wear_params, with_wear, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds,
+                       r_z, r_d1, r_d2, search_out, patches, n_patches, wrench, disp, vel, p, qq,
+                       vs, slip, dx, xc, beta)
         for i in range(n):
             v[i] = vh[i] + 0.5 * dt * acc[i]
         step += 1
@@ -429,7 +432,7 @@ def accelerations_kernel(q, v, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_d
     ne = nx * ny
     _accelerations(q, v, 0.0, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_dy,
                    rail_dpsi, np.zeros(n), np.zeros(4), np.zeros(4), np.zeros(4), 0.0, par,
-                   wear_params, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1,
+                   wear_params, False, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1,
                    r_d2, np.zeros((MAX_PATCHES, N_SEARCH_FIELDS)),
                    np.zeros((4, MAX_PATCHES, K_SIZE)), np.zeros(4, dtype=np.int64), np.zeros(6),
                    np.zeros(6), np.zeros(6), np.zeros(ne), np.zeros(ne), np.zeros(ne),
