@@ -22,11 +22,11 @@ Friction: ``fric_B = 0`` gives Coulomb friction ``mu0``. Otherwise Polach's law
 ``mu(w) = mu0 [(1 - A) exp(-B w) + A]`` (physics.md §4.1, Polach 2005 eq. (4)) is applied
 **per element, iterated**: an element sticks if ``|q*| <= mu0 p`` (static friction, zero
 slip velocity); otherwise its slip velocity ``w = V L_eff (|q*| - mu(w) p)/h`` (h the step)
-is solved by Newton's method started from the previous element's slip velocity (the
-element's own slip velocity, not lagged by one element and not a patch-average mu as
-CONTACT uses). The equation has a unique root while ``V L p |dmu/dw| / h < 1`` (about
-0.01–0.05 for a tram tread contact at 6 m/s on 10x10 to 40x40 grids; it grows with V and
-with the grid density); Newton stops when the predicted remaining error
+is solved by Newton's method started from the slip velocity extrapolated from the two
+previous elements (the element's own slip velocity, not lagged by one element and not a
+patch-average mu as CONTACT uses). The equation has a unique root while
+``V L p |dmu/dw| / h < 1`` (about 0.01–0.05 for a tram tread contact at 6 m/s on 10x10 to
+40x40 grids; it grows with V and with the grid density); Newton stops when the predicted remaining error
 ``(f''/2f') dw^2`` is below 1e-6 relative (one or two steps). Iterated
 rather than explicit because an explicit (previous-element) mu would be wrong exactly at
 the stick/slip boundary, where the traction bound decides the slip zone.
@@ -92,7 +92,8 @@ def fastsim_kernel(a, b, normal_force, G, C11, C22, C23, mu0, fric_A, fric_B, sp
         qx = 0.0
         qy = 0.0
         x_prev = aj
-        w_prev = 0.0
+        w_prev = 0.0   # slip velocities of the two previous elements (0: stick)
+        w_prev2 = 0.0
         e_prev = 1.0
         gx = rx - rs * y
         v_per_step = 2.0 * speed / h  # speed / step; the first step is half an element
@@ -113,6 +114,7 @@ def fastsim_kernel(a, b, normal_force, G, C11, C22, C23, mu0, fric_A, fric_B, sp
                 vs[k] = 0.0
                 q[k] = qs
                 w_prev = 0.0
+                w_prev2 = 0.0
             else:
                 inv_qs = 1.0 / qs
                 lx = L1 * qsx
@@ -122,9 +124,20 @@ def fastsim_kernel(a, b, normal_force, G, C11, C22, C23, mu0, fric_A, fric_B, sp
                 mu = mu0
                 if vel_dep:
                     # Newton on f(w) = w - cw (qs - mu(w) pn), f' = 1 + cw pn mu'(w) > 0,
-                    # seeded with the previous element's slip velocity. exp(-B w) is carried
+                    # seeded from the previous elements' slip velocities. exp(-B w) is carried
                     # along and updated by a 4-term series when the step is small.
-                    if w_prev > 0.0:
+                    if w_prev2 > 0.0:
+                        # Seed: linear extrapolation from the two previous elements (a
+                        # second-order seed; most elements then converge in one step).
+                        w = 2.0 * w_prev - w_prev2
+                        if w < 0.0:
+                            w = 0.0
+                        xs = -fric_B * (w - w_prev)
+                        if abs(xs) < 0.01:
+                            e = e_prev * (1.0 + xs * (1.0 + xs * (0.5 + xs * (1.0 / 6.0))))
+                        else:
+                            e = math.exp(-fric_B * w)
+                    elif w_prev > 0.0:
                         w = w_prev
                         e = e_prev
                     else:
@@ -164,6 +177,7 @@ def fastsim_kernel(a, b, normal_force, G, C11, C22, C23, mu0, fric_A, fric_B, sp
                 w_el = cw * (qs - bound)
                 vs[k] = w_el
                 q[k] = bound
+                w_prev2 = w_prev
                 w_prev = w_el
             p[k] = pn
             dx[k] = h
