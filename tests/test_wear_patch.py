@@ -1,4 +1,6 @@
-"""Local Archard wear on the FASTSIM grid and patch aggregation (DESIGN.md §2 step 3, §5)."""
+"""Local Archard wear on the FASTSIM grid and patch aggregation (DESIGN.md §2 step 3, §5):
+analytic references (Archard's law for FASTSIM's full-slip field, manufactured slip fields
+integrated by scipy), second-order grid convergence, contract edges."""
 
 import math
 
@@ -53,105 +55,12 @@ def params_kernel(request):
     return patch_wear_params_kernel if request.param == "jit" else getattr(patch_wear_params_kernel, "py_func", patch_wear_params_kernel)
 
 
-def test_constant_coefficient_reproduces_archards_global_law(params_kernel):
-    """V_w = (k/H) Σ N_e s_e over the slipping elements = k/(μH) × frictional work (physics.md §5.1)."""
-    k, mu, duration = 2e-3, 0.3, 0.5
-    g = fastsim_like_patch(mu=mu)
-    strips = np.zeros(g["ny"])
-    depth, x_wear, status = params_kernel(g["p"], g["vs"], g["slip"], g["dx"], g["xc"], g["nx"], g["ny"],
-                                          V, H, WearMap.constant(k).as_array(), strips)
-    assert status == 0
-    patch_width = g["ny"] * g["dy"]                  # 2b
-    volume = depth * patch_width * V * duration      # rolled length V·T under the patch width
-    area = g["dx"] * g["dy"]
-    in_slip = g["slip"] > 0.5
-    normal_load = g["p"] * area
-    sliding_distance = g["vs"] * duration
-    archard = k / H * np.sum(normal_load[in_slip] * sliding_distance[in_slip])
-    assert volume == pytest.approx(archard, rel=1e-12)
-    frictional_work = np.sum(g["q"] * area * g["vs"] * duration)
-    assert volume == pytest.approx(k / (mu * H) * frictional_work, rel=1e-12)
-    # The lateral profile carries the same volume.
-    assert np.sum(strips) * g["dy"] * V * duration == pytest.approx(volume, rel=1e-12)
-
-
-def test_single_slipping_element():
-    nx, ny = 4, 3
-    p = np.zeros(nx * ny)
-    vs = np.zeros_like(p)
-    slip = np.zeros_like(p)
-    dx = np.full_like(p, 1e-3)
-    xc = np.tile([1.5e-3, 0.5e-3, -0.5e-3, -1.5e-3], ny)
-    e = 1 * nx + 2                                    # strip 1, third element
-    p[e], vs[e], slip[e] = 0.5 * H, 0.45, 1.0         # K3 region: k = 35e-4
-    depth, x_wear = patch_wear_kernel(p, vs, slip, dx, xc, nx, ny, V, H)
-    expected = 35e-4 * p[e] * vs[e] * (1e-3 / V) / H  # Δz = k p v_s Δt / H, Δt = dx / V
-    assert depth == pytest.approx(expected / ny, rel=1e-14)
-    assert x_wear == -0.5e-3
-
-
-def test_map_regions_inside_a_patch():
-    nx, ny = 2, 1
-    p = np.array([0.5 * H, 0.9 * H])
-    vs = np.array([0.45, 0.1])                       # K3 and K1
-    slip = np.ones(2)
-    dx = np.array([1e-3, 2e-3])
-    xc = np.array([1e-3, -1e-3])
-    res = patch_wear(p, vs, slip, dx, xc, nx, ny, V)
-    dz = np.array([35e-4 * p[0] * vs[0] * dx[0], 350e-4 * p[1] * vs[1] * dx[1]]) / (V * H)
-    assert res.depth_m == pytest.approx(dz.sum(), rel=1e-14)
-    assert res.x_wear_m == -1e-3                      # the K1 element wears most
-    np.testing.assert_allclose(res.strip_depth_m, [dz.sum()], rtol=1e-14)
-
-
 def test_adhesion_and_unloaded_elements_do_not_wear():
     g = fastsim_like_patch()
     stick = np.zeros_like(g["slip"])
     assert patch_wear_kernel(g["p"], g["vs"], stick, g["dx"], g["xc"], g["nx"], g["ny"], V, H) == (0.0, 0.0)
     zero_p = np.zeros_like(g["p"])
     assert patch_wear_kernel(zero_p, g["vs"], g["slip"], g["dx"], g["xc"], g["nx"], g["ny"], V, H) == (0.0, 0.0)
-
-
-def test_strip_average_and_position_of_maximum():
-    """depth = mean over strips of the strip sums; x_wear = average over the strips of the
-    x of each strip's maximum, weighted by the strip's wear, the maximum refined between
-    element centres by the parabola through it and its neighbours (at the ends of a strip
-    the element centre itself)."""
-    nx, ny = 3, 4
-    p = np.full(nx * ny, 0.5 * H)
-    vs = np.full(nx * ny, 0.1)                        # K2
-    slip = np.zeros(nx * ny)
-    dx = np.full(nx * ny, 1e-3)
-    xc = np.tile([1e-3, 0.0, -1e-3], ny)
-    slip[0 * nx + 0] = 1.0                            # strip 0: max at the leading element, x = +1 mm
-    slip[1 * nx + 1] = slip[1 * nx + 2] = 1.0         # strip 1: two elements wear ...
-    vs[1 * nx + 2] = 0.05                             # ... the trailing one less: interior maximum
-    slip[3 * nx + 2] = 1.0                            # strip 3: max at x = −1 mm; strip 2: no wear
-    res = patch_wear(p, vs, slip, dx, xc, nx, ny, V)
-    dz = 3e-4 * 0.5 * H * 1e-3 / (V * H)
-    per_strip = np.array([dz * 0.1, dz * 0.1 + dz * 0.05, 0.0, dz * 0.1])
-    np.testing.assert_allclose(res.strip_depth_m, per_strip, rtol=1e-14)
-    assert res.depth_m == pytest.approx(per_strip.mean(), rel=1e-14)
-    # strip 1: parabola through (0, 0.1, 0.05) peaks t = 0.5*(0 - 0.05)/(0 - 0.2 + 0.05) = 1/6
-    # element behind the centre element
-    x1 = 0.0 - (1.0 / 6.0) * 1e-3
-    expected = (per_strip[0] * 1e-3 + per_strip[1] * x1 + per_strip[3] * -1e-3) / per_strip.sum()
-    assert res.x_wear_m == pytest.approx(expected, rel=1e-12)
-
-
-def test_position_of_maximum_moves_continuously():
-    """A smooth wear bump moving along a strip is tracked between element centres: the
-    reported position follows the bump's peak to a small fraction of an element instead of
-    jumping from centre to centre."""
-    nx = 10
-    h = 1e-3
-    xc = (nx / 2 - 0.5 - np.arange(nx)) * h
-    errors = []
-    for peak in np.linspace(-2.2e-3, 2.2e-3, 23):
-        vs = 0.05 + 0.04 * np.exp(-((xc - peak) / (2.5 * h)) ** 2)   # K2 everywhere
-        res = patch_wear(np.full(nx, 0.5 * H), vs, np.ones(nx), np.full(nx, h), xc, nx, 1, V)
-        errors.append(abs(res.x_wear_m - peak))
-    assert max(errors) < 0.1 * h
 
 
 def test_contract_kernel_equals_params_kernel_with_the_default_map(params_kernel):
@@ -178,20 +87,163 @@ def test_invalid_input():
         patch_wear(g["p"], vs, g["slip"], g["dx"], g["xc"], 4, 3, V)
 
 
-def test_archard_global_law_on_the_projects_fastsim_output():
-    """Same law on real FASTSIM element arrays (Coulomb friction: q = μp where slipping)."""
+def test_full_slip_wear_equals_archards_law_for_fastsims_slip_field(params_kernel):
+    """Analytic reference: FASTSIM in full slip under pure longitudinal creepage (Coulomb)
+    has q = μp along x, and the frictional power ∫∫ q w dA = μ V (ξ N + L μ ∫∫ p ∂p/∂x dA)
+    = μ V ξ N (the p ∂p/∂x term integrates to zero along every strip). With a constant wear
+    coefficient Archard's law then gives the wear volume rate k V ξ N / H, i.e. a
+    width-averaged depth per passage k ξ N / (2 b H) (physics.md §5.1). The step-interval
+    quadrature converges to it at second order in the grid."""
     fastsim_mod = pytest.importorskip("tramwear_cli.contact.fastsim")
-    k, mu, duration = 2e-3, 0.3, 0.5
-    res = fastsim_mod.fastsim(6e-3, 4e-3, 46e3, 82e9, 0.28, mu, 1e-3, -3e-3, 0.5, nx=30, ny=24, speed=V)
-    slip = np.asarray(res.slip, dtype=float)
-    p, q, vs, dx, xc = res.pressure, res.traction, res.slip_velocity, res.dx, res.xc
-    assert 0.05 < slip.mean() < 0.95                  # partial slip: both zones present
-    out = patch_wear(p, vs, slip, dx, xc, res.nx, res.ny, V, wear_map=WearMap.constant(k))
-    dy = 2 * 4e-3 / res.ny
-    volume = out.depth_m * (2 * 4e-3) * V * duration
-    area = dx * dy
-    in_slip = slip > 0.5
-    np.testing.assert_allclose(q[in_slip], mu * p[in_slip], rtol=1e-9)
-    assert volume == pytest.approx(k / H * np.sum(p[in_slip] * area[in_slip] * vs[in_slip] * duration), rel=1e-12)
-    assert volume == pytest.approx(k / (mu * H) * np.sum(q[in_slip] * area[in_slip] * vs[in_slip] * duration), rel=1e-9)
-    assert -6e-3 < out.x_wear_m < 6e-3
+    k, mu, xi, a, b, normal = 2e-3, 0.3, 0.02, 6e-3, 4e-3, 46e3
+    exact = k * xi * normal / (2 * b * H)
+    errors = []
+    for n in (10, 20, 40):
+        res = fastsim_mod.fastsim(a, b, normal, 82e9, 0.28, mu, xi, 0.0, 0.0, nx=n, ny=n, speed=V)
+        assert res.slip.all()                        # full slip
+        depth, _, status = params_kernel(res.pressure, res.slip_velocity, res.slip.astype(float), res.dx,
+                                         res.xc, n, n, V, H, WearMap.constant(k).as_array(), np.empty(0))
+        assert status == 0
+        errors.append(abs(depth / exact - 1))
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert errors[-1] < 2e-3 and (orders > 1.8).all(), (errors, orders)
+
+
+def test_partial_slip_wear_converges_at_second_order():
+    """Grid refinement with creepage, spin and Polach's velocity-dependent friction (the
+    simulation's FASTSIM): the depth and its sensitivity to the lateral creepage (what the
+    ETC linearises) converge at second order in nx, the wear position to < 1 % of a."""
+    fastsim_mod = pytest.importorskip("tramwear_cli.contact.fastsim")
+    a, b, normal, xi_y = 4.4e-3, 4.2e-3, 40e3, 4e-3
+
+    def wear(n, xy):
+        res = fastsim_mod.fastsim(a, b, normal, 80e9, 0.28, 0.3, 1e-3, xy, 0.15, nx=n, ny=8,
+                                  speed=6.25, friction=(0.4, 0.4))
+        assert 0.05 < res.slip.mean() < 0.95          # partial slip
+        out = patch_wear(res.pressure, res.slip_velocity, res.slip, res.dx, res.xc, n, 8, 6.25,
+                         wear_map=WearMap.constant(3e-4))
+        return out.depth_m, out.x_wear_m
+
+    values = []
+    for n in (10, 20, 40, 160):
+        d0, x0 = wear(n, xi_y)
+        d1, _ = wear(n, xi_y * 1.001)
+        values.append((d0, (d1 - d0) / (1e-3 * xi_y), x0))
+    ref = values[-1]
+    err = np.array([[abs(v[0] / ref[0] - 1), abs(v[1] / ref[1] - 1), abs(v[2] - ref[2]) / a] for v in values[:-1]])
+    orders = np.log2(err[:-1, :2] / err[1:, :2])
+    assert (err[1] < 0.01).all(), err                 # nx = 20: within 1 %
+    assert (orders > 1.6).all(), orders
+
+
+# --- manufactured slip fields: the element arrays FASTSIM would give for a known field ----
+
+A_M, P0_M, V_M = 4e-3, 1.2e9, 6.25
+CONST_K = WearMap.constant(3e-4).as_array()
+SMOOTHED_JENDEL = WearMap(velocity_smoothing_mps=0.1, pressure_smoothing_ratio=0.1).as_array()
+
+
+def _slip_velocity(x, xb):
+    """Adhesion ahead of xb, a jump to 0.08 m/s at the onset (as in FASTSIM) and a smooth
+    rise towards the trailing edge, into the map's K2 -> K3 ramp (m/s)."""
+    return 0.0 if x > xb else 0.08 + 25.0 * (xb - x) + 2000.0 * (xb - x) ** 2
+
+
+def _strip_arrays(nx, xb):
+    """One strip of half-length A_M laid out as FASTSIM does, with vs_i the mean slip velocity
+    over the march step I_i = [x_i, x_{i-1}] (vs_i step_i / V = the sliding distance over
+    I_i, which is what FASTSIM's backward difference gives); an element slips if its centre
+    does."""
+    quad = pytest.importorskip("scipy.integrate").quad
+    h = 2 * A_M / nx
+    xc = A_M - (np.arange(nx) + 0.5) * h
+    p = P0_M * (1 - xc ** 2 / A_M ** 2)
+    vs = np.zeros(nx)
+    sl = np.zeros(nx)
+    for i in range(nx):
+        hi = A_M if i == 0 else xc[i - 1]
+        if xc[i] < xb:
+            sl[i] = 1.0
+            vs[i] = quad(lambda x: _slip_velocity(x, xb), xc[i], min(hi, xb))[0] / (hi - xc[i])
+    return p, vs, sl, np.full(nx, h), xc
+
+
+def _exact_depth(xb, params):
+    """∫ k(p, v) p v / (V H) dx over the sliding part of the strip (scipy quad)."""
+    quad = pytest.importorskip("scipy.integrate").quad
+    from tramwear_cli.wear.kth import wear_coefficient_params_kernel
+
+    def f(x):
+        pr = P0_M * (1 - x * x / A_M ** 2)
+        v = _slip_velocity(x, xb)
+        return wear_coefficient_params_kernel(pr, v, H, params) * pr * v / (V_M * H)
+    return quad(f, -A_M, xb, limit=200, points=[xb])[0]
+
+
+def _depth(kernel, nx, xb, params):
+    d, _, status = kernel(*_strip_arrays(nx, xb), nx, 1, V_M, H, params, np.empty(0))
+    assert status == 0
+    return d
+
+
+@pytest.mark.parametrize("params", [CONST_K, SMOOTHED_JENDEL], ids=["constant_k", "jendel_smoothed"])
+def test_manufactured_strip_converges_at_second_order(params_kernel, params):
+    xb = 0.3 * A_M + 1e-5                             # onset inside an interval on every grid
+    exact = _exact_depth(xb, params)
+    err = [abs(_depth(params_kernel, n, xb, params) / exact - 1) for n in (20, 40, 80)]
+    assert math.log2(err[1] / err[2]) > 1.7 and err[0] < 0.01, err
+
+
+def test_onset_crossing_elements_moves_depth_smoothly():
+    """As the stick/slip boundary crosses element centres the depth follows the exact one
+    without a saw-tooth (the onset interval slides only over its sliding part)."""
+    nx = 16
+    xbs = np.linspace(0.2 * A_M, 0.2 * A_M + 2 * (2 * A_M / nx), 41)
+    err = np.array([_depth(patch_wear_params_kernel, nx, xb, SMOOTHED_JENDEL) / _exact_depth(xb, SMOOTHED_JENDEL) - 1
+                    for xb in xbs])
+    assert np.max(np.abs(err)) < 0.02 and np.ptp(err) < 0.01, err
+
+
+def test_x_wear_of_a_known_peak_is_third_order():
+    """Wear density with a smooth maximum near x = -1.3 mm moving over two intervals: x_wear
+    within O(h^3) of the exact maximum, and it follows the peak continuously (slope 1 to
+    O(h^2), no saw-tooth when the largest interval changes)."""
+    from scipy.optimize import minimize_scalar
+
+    def density(x, x0):
+        return np.exp(-((x - x0) / (0.9 * A_M)) ** 2) * (1 - x ** 2 / A_M ** 2) ** 2
+
+    def arrays(nx, x0):
+        h = 2 * A_M / nx
+        xc = A_M - (np.arange(nx) + 0.5) * h
+        p = P0_M * (1 - xc ** 2 / A_M ** 2)
+        mid = xc + np.where(np.arange(nx) == 0, h / 4, h / 2)   # midpoints of the march steps
+        vs = 0.1 * density(mid, x0) / (1 - mid ** 2 / A_M ** 2)  # k p vs ∝ density (constant k)
+        return p, vs, np.ones(nx), np.full(nx, h), xc
+
+    for nx in (10, 20, 40):
+        x0s = np.linspace(-1.3e-3, -1.3e-3 + 2 * (2 * A_M / nx), 21)
+        xw = np.array([patch_wear_params_kernel(*arrays(nx, x0), nx, 1, V_M, H, CONST_K, np.empty(0))[1]
+                       for x0 in x0s])
+        exact = np.array([minimize_scalar(lambda x: -density(x, x0), bounds=(-A_M, A_M), method="bounded",
+                                          options={"xatol": 1e-12}).x for x0 in x0s])
+        assert np.max(np.abs(xw - exact)) < 4e-3 * A_M * (10 / nx) ** 3
+        slope = np.diff(xw) / np.diff(exact)
+        assert np.all(np.abs(slope - 1) < 0.15 * (10 / nx) ** 2)
+
+
+def test_strips_are_averaged_and_positions_weighted_by_their_wear():
+    """depth = mean over the strips of the strip sums; x_wear = mean of the strips' maximum
+    positions weighted by the strips' wear (each strip evaluated alone as the reference)."""
+    nx = 12
+    strips = [_strip_arrays(nx, xb) for xb in (0.3 * A_M, -0.2 * A_M)]
+    strips.append(tuple(np.zeros(nx) if k in (1, 2) else arr for k, arr in enumerate(_strip_arrays(nx, 0.0))))
+    alone = [patch_wear_params_kernel(*st, nx, 1, V_M, H, SMOOTHED_JENDEL, np.empty(0))[:2] for st in strips]
+    joined = [np.concatenate([st[k] for st in strips]) for k in range(5)]
+    per_strip = np.zeros(3)
+    depth, x_wear, status = patch_wear_params_kernel(*joined, nx, 3, V_M, H, SMOOTHED_JENDEL, per_strip)
+    d = np.array([a[0] for a in alone])
+    assert status == 0 and d[2] == 0.0 and (d[:2] > 0).all()
+    np.testing.assert_allclose(per_strip, d, rtol=1e-14)
+    assert depth == pytest.approx(d.mean(), rel=1e-14)
+    assert x_wear == pytest.approx((d[0] * alone[0][1] + d[1] * alone[1][1]) / d.sum(), rel=1e-12)

@@ -25,14 +25,19 @@ slip velocity); otherwise its slip velocity ``w = V L_eff (|q*| - mu(w) p)/h`` (
 is solved by Newton's method started from the slip velocity extrapolated from the two
 previous elements (the element's own slip velocity, not lagged by one element and not a
 patch-average mu as CONTACT uses). The equation has a unique root while
-``V L p |dmu/dw| / h < 1`` (about 0.01–0.05 for a tram tread contact at 6 m/s on 10x10 to
-40x40 grids; it grows with V and with the grid density); Newton stops when the predicted remaining error
-``(f''/2f') dw^2`` is below 1e-6 relative (one or two steps). Iterated
+``κ = V L p |dmu/dw| / h < 1`` (about 0.01–0.05 for a tram tread contact at 6 m/s on 10x10
+to 40x40 grids; it grows with V and with the grid density). The march is stable only for
+κ < 1/2: linearised, an error passes from element to element with the factor -κ/(1-κ), so
+beyond that the slip velocity oscillates along the strip (on the R = 60 m tread patches
+from nx ≈ 250). Newton stops when the predicted remaining error ``(f''/2f') dw^2`` is below
+1e-6 relative (one or two steps). Iterated
 rather than explicit because an explicit (previous-element) mu would be wrong exactly at
 the stick/slip boundary, where the traction bound decides the slip zone.
 
 Outputs per element (strip-major, ``k = j*nx + i``): p (Pa), q = |traction| (Pa),
-vs = slip velocity V|s| (m/s), slip flag (1/0), dx (m), xc (m, forward). Forces on the
+vs = slip velocity V|s| (m/s; the backward difference over the march step that ends at the
+element centre, so second-order accurate at the step's midpoint: wear.kth integrates it
+that way), slip flag (1/0), dx (m), xc (m, forward). Forces on the
 wheel: ``fx = -sum qx dA``, ``fy = -sum qy dA``, ``mz = -sum (x qy - y qx) dA`` (N, N m).
 """
 

@@ -135,11 +135,11 @@ def _step(u, width):
     """0 for u ≤ 0, 1 for u > 0 (width 0); else a smoothstep 3t² − 2t³ over |u| < width/2."""
     if width <= 0.0:
         return 1.0 if u > 0.0 else 0.0
-    t = u / width + 0.5
-    if t <= 0.0:
+    if u <= -0.5 * width:
         return 0.0
-    if t >= 1.0:
+    if u >= 0.5 * width:
         return 1.0
+    t = u / width + 0.5
     return t * t * (3.0 - 2.0 * t)
 
 
@@ -181,29 +181,173 @@ def _wear_coefficient_array_kernel(pressure, slip_velocity, hardness, params, ou
         out[n] = wear_coefficient_params_kernel(pressure[n], slip_velocity[n], hardness[n], params)
 
 
+# Quadrature of the patch wear (patch_wear_params_kernel). FASTSIM (contact/fastsim.py)
+# marches from the leading edge; the slip velocity of element i,
+#
+#     vs_i = V L_eff (|q*_i| - mu p_i) / step_i,   step_0 = dx/2, step_i = dx (i >= 1),
+#
+# is the backward difference of the traction over the march step I_i = [x_i, x_{i-1}]
+# (x_{-1} = a_j, the leading edge): vs_i step_i / V is the sliding distance over I_i, and vs_i
+# is second-order accurate at the step's midpoint, half a step upstream of the element
+# centre x_i. Pairing it with the pressure at x_i over a dwell dx/V (the per-element rule
+# of physics.md §5.3) is a first-order quadrature: error -(h/2) ∫ (dp/dx) k v_s dx, -6 % of
+# the depth and -8 % of its sensitivity to N at nx = 20 on the R = 60 m tread patches, as
+# the map's k(v_s) rises towards the trailing edge. Strip by strip, therefore:
+#
+# 1. step I_i wears k(p(c), vs_i) p(c) d_i / H with d_i = vs_i step_i / V and p(c) the
+#    pressure at the step's midpoint c (quadratic through the three nearest element centres:
+#    exact for FASTSIM's parabolic pressure, second order for a smooth one);
+# 2. stick -> slip onset inside I_i (element i-1 adheres): FASTSIM's slip starts with a jump,
+#    so only [x_i, x_b] slides, at about the next element's slip velocity v_n; the sliding
+#    length is step_i vs_i / v_n and the wear k(p(c), v_n) p(c) d_i / H, c the middle of
+#    [x_i, x_b] (k at the diluted velocity vs_i < v_n would be wrong by O(1) there);
+# 3. the trailing half element [-a_j, x_{n-1}], which no backward difference covers, gets the
+#    midpoint rule with the slip velocity extrapolated linearly (p -> 0 there: an O(h^2) term);
+# 4. x_wear: each strip's maximum of the wear density (wear / sliding length) is located from
+#    the steps' midpoints: parabola vertex, refined by the two neighbouring cubics blended
+#    continuously (``_peak``); an onset step that is the maximum puts it at x_b.
+#
+# Depth, x_wear and their sensitivities to N, xi_x, xi_y then converge at second order in nx
+# (tests/test_wear_patch.py; docs/wear_and_etc.md §2).
+
+KIND_NONE = 0
+KIND_SLIP = 1
+KIND_ONSET = 2
+
+
+@numba.njit(cache=True, inline="always")
+def _pressure_at(p, xc, base, nx, i, x, inv_h):
+    """Pressure at x (within the interval of element i of the strip starting at ``base``)
+    by the quadratic through three neighbouring element centres, which FASTSIM spaces
+    evenly (1/inv_h apart along a strip); exact for its parabolic pressure. >= 0."""
+    if nx == 1:
+        return p[base]
+    if nx == 2:
+        val = p[base] + (p[base + 1] - p[base]) * (xc[base] - x) * inv_h
+        return val if val > 0.0 else 0.0
+    i0 = i - 1
+    if i0 < 0:
+        i0 = 0
+    if i0 > nx - 3:
+        i0 = nx - 3
+    u = (xc[base + i0] - x) * inv_h  # position in spacings from centre i0 (towards i0 + 2)
+    val = (0.5 * (u - 1.0) * (u - 2.0) * p[base + i0] - u * (u - 2.0) * p[base + i0 + 1]
+           + 0.5 * u * (u - 1.0) * p[base + i0 + 2])
+    return val if val > 0.0 else 0.0
+
+
+@numba.njit(cache=True)
+def _parabola_vertex(x0, x1, x2, f0, f1, f2):
+    """Vertex of the parabola through three points; NaN if it is not a maximum."""
+    d01 = (f1 - f0) / (x1 - x0)
+    d12 = (f2 - f1) / (x2 - x1)
+    c2 = (d12 - d01) / (x2 - x0)
+    if not (c2 < 0.0):
+        return np.nan
+    return 0.5 * (x0 + x1) - d01 / (2.0 * c2)
+
+
+@numba.njit(cache=True)
+def _cubic_maximum(cen, rho, i0, x_start, lo, hi):
+    """Local maximum of the cubic through points i0..i0+3 (Newton's divided differences;
+    f' = 0 is a quadratic, solved in closed form about x_start for accuracy); NaN if the
+    cubic has none in [lo, hi]."""
+    x0 = cen[i0]
+    x1 = cen[i0 + 1]
+    x2 = cen[i0 + 2]
+    x3 = cen[i0 + 3]
+    c1 = (rho[i0 + 1] - rho[i0]) / (x1 - x0)
+    d12 = (rho[i0 + 2] - rho[i0 + 1]) / (x2 - x1)
+    d23 = (rho[i0 + 3] - rho[i0 + 2]) / (x3 - x2)
+    c2 = (d12 - c1) / (x2 - x0)
+    c3 = ((d23 - d12) / (x3 - x1) - c2) / (x3 - x0)
+    # f(x) = f0 + c1 w0 + c2 w0 w1 + c3 w0 w1 w2, w_k = x - x_k; with z_k = x_k - x_start and
+    # u = x - x_start: f'(u) = qa u^2 + qb u + qc.
+    z0 = x0 - x_start
+    z1 = x1 - x_start
+    z2 = x2 - x_start
+    qa = 3.0 * c3
+    qb = 2.0 * c2 - 2.0 * c3 * (z0 + z1 + z2)
+    qc = c1 - c2 * (z0 + z1) + c3 * (z0 * z1 + z0 * z2 + z1 * z2)
+    disc = qb * qb - 4.0 * qa * qc
+    if not (disc >= 0.0):
+        return np.nan
+    den = math.sqrt(disc) - qb   # the root with f'' = -sqrt(disc) < 0, cancellation-free
+    if not (den > 0.0):
+        return np.nan
+    x = x_start + 2.0 * qc / den
+    if x < lo or x > hi:
+        return np.nan
+    return x
+
+
+@numba.njit(cache=True)
+def _peak(cen, rho, kind, im, nx):
+    """Position of the maximum of the wear density around interval ``im`` (its neighbours
+    im-1, im+1 are sliding intervals; index nx is the trailing half interval).
+
+    The parabola through im-1, im, im+1 gives the vertex xv (O(h^2)); the cubics that add
+    im-2 or im+2 refine it to O(h^3). They are blended with weight w = t + 1/2, t in
+    [-1/2, 1/2] the vertex's offset towards im+1 in units of the spacing: when the largest
+    interval changes from im to im+1 the vertex is half-way (t = +1/2 for im, -1/2 for
+    im+1) and both use the same cubic im-1..im+2, so x_max moves continuously with the
+    contact state and its derivative is O(h^2) (parabola alone: O(h) saw-tooth)."""
+    x0 = cen[im - 1]
+    x1 = cen[im]
+    x2 = cen[im + 1]
+    xv = _parabola_vertex(x0, x1, x2, rho[im - 1], rho[im], rho[im + 1])
+    if xv != xv:
+        return x1
+    lo = x2  # centres decrease with the index (towards the trailing edge)
+    hi = x0
+    if xv < lo:
+        xv = lo
+    if xv > hi:
+        xv = hi
+    if xv <= x1:
+        t = (x1 - xv) / (x1 - x2)
+    else:
+        t = -(xv - x1) / (x0 - x1)
+    w = min(1.0, max(0.0, t + 0.5))
+    x_down = np.nan  # cubic through im-1 .. im+2
+    if im + 2 <= nx and kind[im + 2] == KIND_SLIP:
+        x_down = _cubic_maximum(cen, rho, im - 1, xv, lo, hi)
+    x_up = np.nan    # cubic through im-2 .. im+1
+    if im >= 2 and kind[im - 2] == KIND_SLIP:
+        x_up = _cubic_maximum(cen, rho, im - 2, xv, lo, hi)
+    if x_down == x_down and x_up == x_up:
+        return (1.0 - w) * x_up + w * x_down
+    if x_down == x_down:
+        return x_down
+    if x_up == x_up:
+        return x_up
+    return xv
+
+
 @numba.njit(cache=True)
 def patch_wear_params_kernel(p, vs, slip, dx, xc, nx, ny, speed, hardness, params, strip_depth):
     """Local Archard wear on the FASTSIM grid of one patch, aggregated per the KTH method.
 
-    In every slipping element (slip > 0.5, p > 0) the depth removed from a wheel material
-    point crossing it is Δz = k(p, v_s)·p·v_s·Δt/H with Δt = dx/speed, the time the point
-    spends in the element (physics.md §5.3 step 1: Δz = k p |s| Δx / H with v_s = V|s|;
-    Archard 1953; map Jendel 2002). Adhesion elements do not wear.
+    Where the wheel slides, the depth removed from a material point is Δz = k(p, v_s)·p·v_s·Δt/H
+    (physics.md §5.1, §5.3; Archard 1953; map Jendel 2002); adhesion does not wear. The
+    integral along each strip is taken over FASTSIM's march steps with the pressure at each
+    step's midpoint (second order in nx; the comment block above ``KIND_NONE``).
 
     Element arrays (length nx*ny, index j*nx + i; strip j across, element i along from the
-    leading edge): p (Pa), vs (m/s), slip (1.0/0.0), dx (m), xc (m, forward positive).
-    speed (m/s) rolling speed, hardness (Pa), params as :meth:`WearMap.as_array`.
-    strip_depth: output array of length ny (depth per strip, m) or length 0 (not written).
+    leading edge, evenly spaced along a strip as FASTSIM lays them out): p (Pa), vs (m/s, the
+    slip velocity of the march step ending at the element centre), slip (1.0/0.0), dx (m),
+    xc (m, forward positive). speed (m/s) rolling speed, hardness (Pa), params as
+    :meth:`WearMap.as_array`. strip_depth: output array of length ny (depth per strip, m)
+    or length 0 (not written).
 
     Returns (depth, x_wear, status): depth (m) = mean over the ny strips of the per-strip
     sum along the rolling direction (DESIGN.md §2 step 3; physics.md §5.3 step 2);
-    x_wear (m) = average over the strips of the position of each strip's maximum wear,
-    weighted by the strip's wear (0 when nothing wears); the maximum is located between
-    element centres by the parabola through the largest element and its neighbours. Both
-    make x_wear move continuously with the contact state: a plain average of element
-    centres jumps whenever the maximum changes element or a strip starts wearing, and the
-    ETC (a linearisation) picks those jumps up as grid-dependent phase noise.
-    status 0 = ok, 1 = invalid input (then NaN, NaN).
+    x_wear (m) = average over the strips of the position of each strip's maximum wear
+    density, weighted by the strip's wear (0 when nothing wears), located between the
+    steps by the parabola and cubics through the largest and its neighbours so that it
+    moves continuously with the contact state (a jump by whole elements would reach the
+    linearised ETC as grid-dependent phase noise). status 0 = ok, 1 = invalid input (then
+    NaN, NaN).
     """
     n = nx * ny
     if (nx < 1 or ny < 1 or p.size != n or vs.size != n or slip.size != n or dx.size != n
@@ -211,53 +355,86 @@ def patch_wear_params_kernel(p, vs, slip, dx, xc, nx, ny, speed, hardness, param
             or (strip_depth.size != 0 and strip_depth.size != ny)):
         return np.nan, np.nan, STATUS_INVALID_INPUT
     write = strip_depth.size == ny
+    rho = np.zeros(nx + 1)   # wear density of each sliding interval (depth per metre of x)
+    cen = np.zeros(nx + 1)   # its position (m); index nx = trailing half interval
+    kind = np.zeros(nx + 1, dtype=np.int64)
+    x_onset = np.zeros(nx + 1)
+    inv_vh = 1.0 / (speed * hardness)
     total = 0.0
     x_sum = 0.0
     for j in range(ny):
+        base = j * nx
         strip_sum = 0.0
-        dz_max = 0.0
-        i_max = -1
-        dz_prev = 0.0   # wear of the element before the maximum
-        dz_next = 0.0   # wear of the element after the maximum
-        dz_last = 0.0   # wear of the previous element
+        inv_h = 1.0 / dx[base] if dx[base] > 0.0 else 0.0
+        for i in range(nx + 1):
+            rho[i] = 0.0
+            kind[i] = KIND_NONE
         for i in range(nx):
-            e = j * nx + i
-            pe = p[e]
-            ve = vs[e]
-            if pe != pe or ve != ve:
+            e = base + i
+            if p[e] != p[e] or vs[e] != vs[e]:
                 return np.nan, np.nan, STATUS_INVALID_INPUT
-            dz = 0.0
-            if slip[e] > 0.5 and pe > 0.0 and ve > 0.0:
-                k = wear_coefficient_params_kernel(pe, ve, hardness, params)
-                dz = k * pe * ve * (dx[e] / speed) / hardness
-                strip_sum += dz
-            if dz > dz_max:
-                dz_max = dz
-                i_max = i
-                dz_prev = dz_last
-                dz_next = 0.0
-            elif i == i_max + 1:
-                dz_next = dz
-            dz_last = dz
+            if not (slip[e] > 0.5 and p[e] > 0.0 and vs[e] > 0.0):
+                continue
+            # I_i is FASTSIM's march step: half an element from the leading edge, then
+            # centre to centre
+            step = 0.5 * dx[e] if i == 0 else xc[e - 1] - xc[e]
+            length = step                 # sliding part of I_i (m)
+            vel = vs[e]
+            kd = KIND_SLIP
+            if i >= 1 and slip[e - 1] < 0.5:
+                # Onset inside I_i: FASTSIM's slip jumps at x_b, so [x_i, x_b] slides at about
+                # the next element's velocity. Constant extrapolation: this interval carries
+                # O(h) of the strip, so an O(h) velocity error costs O(h^2); a linear one
+                # would pick up the falling-friction oscillation after the onset.
+                kd = KIND_ONSET
+                if i + 1 < nx and slip[e + 1] > 0.5 and vs[e + 1] > vel:
+                    vel = vs[e + 1]
+                    length = step * vs[e] / vel
+            c = xc[e] + 0.5 * length
+            pc = _pressure_at(p, xc, base, nx, i, c, inv_h)
+            if pc <= 0.0:
+                continue
+            # wear density k p v / (V H) over the sliding length; its integral is
+            # k p vs step / (V H) = k p (sliding distance) / H
+            r = wear_coefficient_params_kernel(pc, vel, hardness, params) * pc * vel * inv_vh
+            strip_sum += r * length
+            rho[i] = r
+            cen[i] = c
+            kind[i] = kd
+            x_onset[i] = xc[e] + length
+        if nx >= 2:
+            # trailing half interval [-a_j, x_{n-1}]: midpoint rule, velocity extrapolated
+            e = base + nx - 1
+            if slip[e] > 0.5 and vs[e] > 0.0 and slip[e - 1] > 0.5:
+                half = 0.5 * dx[e]
+                step_last = xc[e - 1] - xc[e]
+                step_prev = xc[e - 2] - xc[e - 1] if nx >= 3 else 0.5 * dx[e - 1]
+                # linear in x through the midpoints of the last two intervals
+                vt = vs[e] + (vs[e] - vs[e - 1]) * (step_last + half) / (step_last + step_prev)
+                c = xc[e] - 0.5 * half
+                pc = _pressure_at(p, xc, base, nx, nx - 1, c, inv_h)
+                if vt > 0.0 and pc > 0.0:
+                    r = wear_coefficient_params_kernel(pc, vt, hardness, params) * pc * vt * inv_vh
+                    strip_sum += r * half
+                    rho[nx] = r
+                    cen[nx] = c
+                    kind[nx] = KIND_SLIP
         if write:
             strip_depth[j] = strip_sum
         total += strip_sum
-        if i_max >= 0:
-            # Position of the strip's maximum wear, refined between element centres by the
-            # parabola through the maximum and its neighbours (so it moves continuously with
-            # the contact state instead of jumping by whole elements), weighted by the strip's
-            # wear in the average over the strips (a strip that barely wears moves it little).
-            e = j * nx + i_max
-            x_max = xc[e]
-            if 0 < i_max < nx - 1:
-                den = dz_prev - 2.0 * dz_max + dz_next
-                if den < 0.0:
-                    t = 0.5 * (dz_prev - dz_next) / den
-                    if t > 0.5:
-                        t = 0.5
-                    elif t < -0.5:
-                        t = -0.5
-                    x_max -= t * dx[e]  # element index grows backwards (towards -x)
+        im = -1
+        rmax = 0.0
+        for i in range(nx + 1):
+            if kind[i] != KIND_NONE and rho[i] > rmax:
+                rmax = rho[i]
+                im = i
+        if im >= 0:
+            if kind[im] == KIND_ONSET:
+                x_max = x_onset[im]   # the density is largest where sliding starts
+            elif 1 <= im <= nx - 1 and kind[im - 1] == KIND_SLIP and kind[im + 1] == KIND_SLIP:
+                x_max = _peak(cen, rho, kind, im, nx)
+            else:
+                x_max = cen[im]
             x_sum += strip_sum * x_max
     depth = total / ny
     x_wear = x_sum / total if total > 0.0 else 0.0
