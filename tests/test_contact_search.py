@@ -215,3 +215,36 @@ def test_coarser_wheel_step_agrees(rail):
                     if 1e3 < na < 60e3:
                         assert nb == pytest.approx(na, rel=0.01)
                         assert abs(a.contact_angle - b.contact_angle) < math.radians(0.3)
+
+
+@pytest.mark.parametrize("start", [(0.0, 0.0, 0.0), (5.3e-3, 1e-3, 0.01), (-4e-3, -5e-3, -0.02)],
+                         ids=["tread", "flange_and_tread", "field_side_rolled"])
+def test_gap_cache_gives_the_full_search_result(base, start):
+    """The cached search (used while time stepping) returns exactly the full search's patches
+    along a random walk of the wheel state about a contact state, with steps from 0.1 to 50 µm
+    (and rad-scaled equivalents), including steps that leave the cache's validity and refill
+    it."""
+    from tramwear_cli.contact.search import (C_U, C_VALID, new_gap_cache, search_contact_cached_kernel)
+
+    rng = np.random.default_rng(7)
+    args = base.kernel_args()
+    cache_gap, cache_state = new_gap_cache(len(base.w_dr))
+    u0, roll0, yaw0 = start
+    reference = np.array([u0, touch_point(base, u0, roll0, yaw0).dz - 100e-6, roll0, yaw0])
+    deviation = np.zeros(4)
+    reused = refills = contacts = 0
+    for k in range(600):
+        step = 10.0 ** rng.uniform(-7, -4.3)
+        deviation = 0.97 * deviation + step * rng.standard_normal(4) * np.array([1.0, 0.1, 0.01, 0.01])
+        state = reference + deviation
+        full, cached = np.zeros((MAX_PATCHES, NFIELDS)), np.zeros((MAX_PATCHES, NFIELDS))
+        n_full = search_contact_kernel(*args, base.r0, *state, 0.0, full)
+        ref_u = cache_state[C_U]
+        n_cached = search_contact_cached_kernel(*args, base.r0, *state, cached, cache_gap, cache_state)
+        assert n_cached == n_full
+        np.testing.assert_array_equal(cached, full)
+        if k:
+            reused += cache_state[C_U] == ref_u
+            refills += cache_state[C_U] != ref_u
+        contacts += n_full > 0
+    assert cache_state[C_VALID] == 1.0 and reused > 300 and refills > 5 and contacts > 400
