@@ -7,7 +7,7 @@ from tramwear_cli.scenario import load_scenario
 from tramwear_cli.simulation.inspect import angles_of_attack_mrad, force_balance, patch_table, wheel_forces
 from tramwear_cli.simulation.work_unit import kernel_inputs, settle_case
 
-FAST = ["solver.time_step_s=5e-5", "solver.settle_s=1.0", "solver.revolutions=1", "solver.transient_s=0.05"]
+FAST = ["solver.time_step_s=3e-5", "solver.settle_s=1.0", "solver.revolutions=1", "solver.transient_s=0.05"]
 
 
 def _case(*overrides):

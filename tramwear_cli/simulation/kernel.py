@@ -9,12 +9,17 @@ with the linear structure (suspension, rubber, beam modes, gyroscopic terms) ass
 search, Hertz per patch, Kalker coefficients, FASTSIM or Polach creep forces, and the KTH wear
 of every patch on the FASTSIM grid.
 
-Integrator: explicit velocity Verlet with the velocity-dependent forces evaluated at the
-half-step velocity (one force evaluation per step; second order for position-dependent
-forces, symplectic for the undamped free vehicle). Explicit because the stiffest terms are
-the contact's: Hertz (≈ 500 Hz on a 90 kg rim) and creep damping (G·a·b·C/V on a rim,
-γ·dt ≈ 0.2 at dt = 2e-5 s), both far inside the explicit stability limit at the default
-step; an implicit scheme would need the creep-force Jacobian every step for no gain.
+Integrator: explicit velocity Verlet, one force evaluation per step, with the
+velocity-dependent forces (creep forces, dampers, gyroscopic terms) evaluated at the
+predicted end-of-step velocity ``v + dt a``. Evaluating them at the half-step velocity
+instead (the plain scheme) lags them by dt/2: a phase error ω dt/2 of the response that
+made E first order in dt (7 % at order 42 on the front outer wheel at dt = 4e-5 s); with
+the predictor E changes by 0.1 % between dt = 1e-5 and 8e-5 s. Explicit because the
+stiffest terms are the contact's, Hertz (≈ 500 Hz on a rim) and the creep forces acting as
+dampers on the light rims; an implicit scheme would need the creep-force Jacobian every
+step. The price of the predictor is a halved stability limit for those dampers (γ dt < 1
+instead of 2), and γ grows as the speed falls: ``simulation.stability`` computes the limit
+at the settled state of every case and a case beyond it fails with the limit in its reason.
 
 All kernels take floats and arrays only (indices in ``layout.py``).
 """
@@ -46,6 +51,8 @@ from tramwear_cli.wear.circumferential import accumulate_arc_kernel
 from tramwear_cli.wear.kth import patch_wear_params_kernel
 
 search_contact_kernel = _search.search_contact_kernel
+search_contact_cached_kernel = _search.search_contact_cached_kernel
+N_CACHE_FIELDS = _search.N_CACHE_FIELDS
 MAX_PATCHES = _search.MAX_PATCHES
 N_SEARCH_FIELDS = _search.NFIELDS
 F_S_WHEEL = _search.P_S_WHEEL
@@ -63,7 +70,8 @@ F_Z_REL = _search.P_Z
 @njit(cache=True)
 def wheel_contact_kernel(disp, vel, side, centre, rail_dy, rail_dpsi, beta, oor_amp, oor_order,
                          par, wear_params, with_wear, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2,
-                         r_s0, r_ds, r_z, r_d1, r_d2, search_out, patch, wrench, p, q, vs, slip, dx, xc):
+                         r_s0, r_ds, r_z, r_d1, r_d2, search_out, cache_gap, cache_state, patch, wrench,
+                         p, q, vs, slip, dx, xc):
     """Contact of one wheel (rim) with its rail.
 
     disp, vel: the rim's small displacement and its rate, [ux, uy, uz, rx, ry, rz] in the
@@ -73,7 +81,9 @@ def wheel_contact_kernel(disp, vel, side, centre, rail_dy, rail_dpsi, beta, oor_
     the rim (rad) at this instant; oor_amp (m), oor_order: the radius deviation
     ``oor_amp·cos(oor_order·beta_c)`` at the material angle ``beta_c = beta + x/r`` of each
     contact point (docs/conventions.md §3). with_wear: evaluate the KTH wear of the patches
-    (only needed while wear is recorded; it does not act on the dynamics).
+    (only needed while wear is recorded; it does not act on the dynamics). cache_gap,
+    cache_state: the wheel's gap cache of the contact search (``contact.search``; the result
+    is that of the full search).
 
     Fills ``patch[k, K_*]`` for every patch and ``wrench`` (force and moment of the rail on
     the rim about its centre, track frame) and returns the number of patches.
@@ -103,8 +113,9 @@ def wheel_contact_kernel(disp, vel, side, centre, rail_dy, rail_dpsi, beta, oor_
     u = side * (disp[1] - rail_dy)
     roll = side * disp[3]
     yaw = side * (disp[5] - rail_dpsi)
-    n_found = search_contact_kernel(w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
-                                    par[P_R0], u, disp[2], roll, yaw, 0.0, search_out)
+    n_found = search_contact_cached_kernel(w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1,
+                                           r_d2, par[P_R0], u, disp[2], roll, yaw, search_out,
+                                           cache_gap, cache_state)
     # Rim centre (absolute, frame coordinates) and the rim's angular velocity relative to the
     # frame: spin about the axle tilted by the rim's roll (rx) and yaw (rz).
     px = centre[0] + disp[0]
@@ -213,8 +224,8 @@ def wheel_contact_kernel(disp, vel, side, centre, rail_dy, rail_dpsi, beta, oor_
 def _accelerations(q, v, t, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_dy, rail_dpsi,
                    extra_damping, spin_row0, oor_amp, oor_order, ramp_time, par, wear_params, with_wear,
                    nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
-                   search_out, patches, n_patches, wrench, disp, vel, p, qq, vs, slip, dx, xc,
-                   beta):
+                   search_out, cache_gap, cache_state, patches, n_patches, wrench, disp, vel, p, qq,
+                   vs, slip, dx, xc, beta):
     """acc = M^-1 (f_const - K q - C v + contact) - extra_damping * v; fills the patches of
     every wheel and their rolling angles ``beta`` (rad) at time t."""
     n = q.shape[0]
@@ -242,7 +253,7 @@ def _accelerations(q, v, t, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail
             disp, vel, side[w], rim_centre[w], rail_dy[w], rail_dpsi[w], beta[w],
             ramp * oor_amp[w], oor_order[w], par, wear_params, with_wear, nx, ny,
             w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
-            search_out, patches[w], wrench, p, qq, vs, slip, dx, xc)
+            search_out, cache_gap[w], cache_state[w], patches[w], wrench, p, qq, vs, slip, dx, xc)
         for i in range(n):
             s = 0.0
             for r in range(6):
@@ -278,7 +289,10 @@ def integrate_kernel(q, v, t_start, n_steps, a0, AK, AC, Bw, rim_map, rim_centre
     nb = wear_bins.shape[1]
     acc = np.zeros(n)
     vh = np.zeros(n)
+    vp = np.zeros(n)
     search_out = np.zeros((MAX_PATCHES, N_SEARCH_FIELDS))
+    cache_gap = np.zeros((4, w_dr.size))          # gap caches of the contact search
+    cache_state = np.zeros((4, N_CACHE_FIELDS))   # (invalid: the first search fills them)
     patches = np.zeros((4, MAX_PATCHES, K_SIZE))
     n_patches = np.zeros(4, dtype=np.int64)
     wrench = np.zeros(6)
@@ -302,24 +316,25 @@ def integrate_kernel(q, v, t_start, n_steps, a0, AK, AC, Bw, rim_map, rim_centre
     _accelerations(q, v, t_start, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_dy,
                    rail_dpsi, extra_damping, spin_row0, oor_amp, oor_order, ramp_time, par,
                    wear_params, False, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1,
-                   r_d2, search_out, patches, n_patches, wrench, disp, vel, p, qq, vs, slip, dx, xc,
-                   beta)
+                   r_d2, search_out, cache_gap, cache_state, patches, n_patches, wrench, disp, vel, p,
+                   qq, vs, slip, dx, xc, beta)
     status = STATUS_OK
     step = 0
     while step < n_steps:
         t = t_start + (step + 1) * dt
         for i in range(n):
             vh[i] = v[i] + 0.5 * dt * acc[i]
+            vp[i] = vh[i] + 0.5 * dt * acc[i]  # predicted end-of-step velocity (module docstring)
             q[i] += dt * vh[i]
         for w in range(4):
             beta_prev[w] = beta[w]
         # Wear only where it is recorded (it does not act on the dynamics).
         with_wear = record_revolutions > 0 and step + 1 >= record_from_step
-        _accelerations(q, vh, t, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_dy,
+        _accelerations(q, vp, t, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_dy,
                        rail_dpsi, extra_damping, spin_row0, oor_amp, oor_order, ramp_time, par,
                        wear_params, with_wear, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds,
-                       r_z, r_d1, r_d2, search_out, patches, n_patches, wrench, disp, vel, p, qq,
-                       vs, slip, dx, xc, beta)
+                       r_z, r_d1, r_d2, search_out, cache_gap, cache_state, patches, n_patches,
+                       wrench, disp, vel, p, qq, vs, slip, dx, xc, beta)
         for i in range(n):
             v[i] = vh[i] + 0.5 * dt * acc[i]
         step += 1
@@ -433,7 +448,7 @@ def accelerations_kernel(q, v, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_d
     _accelerations(q, v, 0.0, acc, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_dy,
                    rail_dpsi, np.zeros(n), np.zeros(4), np.zeros(4), np.zeros(4), 0.0, par,
                    wear_params, False, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1,
-                   r_d2, np.zeros((MAX_PATCHES, N_SEARCH_FIELDS)),
-                   np.zeros((4, MAX_PATCHES, K_SIZE)), np.zeros(4, dtype=np.int64), np.zeros(6),
+                   r_d2, np.zeros((MAX_PATCHES, N_SEARCH_FIELDS)), np.zeros((4, w_dr.size)),
+                   np.zeros((4, N_CACHE_FIELDS)), np.zeros((4, MAX_PATCHES, K_SIZE)), np.zeros(4, dtype=np.int64), np.zeros(6),
                    np.zeros(6), np.zeros(6), np.zeros(ne), np.zeros(ne), np.zeros(ne),
                    np.zeros(ne), np.zeros(ne), np.zeros(ne), np.zeros(4))

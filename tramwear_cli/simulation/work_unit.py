@@ -27,6 +27,7 @@ from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.kernel import MAX_PATCHES, N_SEARCH_FIELDS, F_A, F_B, search_contact_kernel
 from tramwear_cli.simulation.runs import RunOutput, recording_steps, run
 from tramwear_cli.simulation.setup import WHEEL_NAMES, KernelInputs, build_kernel_inputs
+from tramwear_cli.simulation.stability import growth_rate, is_stable, linearise, stability_limit
 from tramwear_cli.simulation.steady import steady_state
 
 SETTLE_EXTRA_DAMPING_1PS = 10.0
@@ -147,6 +148,7 @@ def settle_case(case: dict) -> SettledState:
         state = run(inputs, state.q, state.v, n_relax // 3 + 1, extra_damping=damping)
         _check(state, "settling (dynamic relaxation)")
         q, v = state.q, state.v
+    _check_stability(inputs, q, v)
     n_dynamic = max(1, int(round(inputs.settle_s / inputs.dt)))
     settled = run(inputs, q, v, n_dynamic)
     _check(settled, "settling")
@@ -158,6 +160,28 @@ def settle_case(case: dict) -> SettledState:
         baseline_wear=baseline.wear_per_revolution(), baseline_stats=baseline.stats,
         patches=settled.patches, n_patches=settled.n_patches, residual_rate=residual,
         wall_time_s=time.perf_counter() - t0)
+
+
+def _check_stability(inputs: KernelInputs, q: np.ndarray, v: np.ndarray) -> None:
+    """Fail the case if its steady state is dynamically unstable (a mode growing by more than
+    a factor e over settling and one unit's run), or if the time step is beyond the explicit
+    integrator's stability limit there (``simulation.stability``): past the limit the run
+    would not blow up but carry a numerical limit cycle into the wear."""
+    a_q, a_v = linearise(inputs, q, v)
+    sigma, freq = growth_rate(a_q, a_v)
+    run_time = inputs.settle_s + inputs.transient_s + recording_steps(inputs, inputs.revolutions) * inputs.dt
+    if sigma * run_time > 1.0:
+        raise SimulationFailure(
+            f"the steady curving state is dynamically unstable: a {freq:.0f} Hz mode grows at "
+            f"{sigma:.3g} 1/s (e.g. falling friction feeding a rim mode); the ETC needs a stable "
+            f"state to linearise about")
+    if is_stable(a_q, a_v, inputs.dt, sigma):
+        return
+    limit = stability_limit(a_q, a_v, inputs.dt, sigma)
+    raise SimulationFailure(
+        f"solver.time_step_s = {inputs.dt:g} s is beyond this case's stability limit of "
+        f"{limit:.2g} s (explicit integration of the creep forces, whose damping grows as the "
+        f"speed falls); set solver.time_step_s to {0.8 * limit:.2g} s or less")
 
 
 def _check(out: RunOutput, stage: str) -> None:

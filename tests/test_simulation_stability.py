@@ -1,0 +1,41 @@
+"""Stability limit of the explicit integrator (simulation.stability) against the analytic
+limits of the scheme, and the case check of settle_case."""
+
+import numpy as np
+import pytest
+
+from tramwear_cli.scenario import load_scenario
+from tramwear_cli.simulation.stability import is_stable, spectral_radius, stability_limit, step_matrix
+from tramwear_cli.simulation.work_unit import SimulationFailure, settle_case
+
+
+def test_undamped_oscillator_limit_is_that_of_velocity_verlet():
+    """Position-dependent forces only: the scheme is velocity Verlet, stable for ω dt < 2,
+    with |λ| = 1 below the limit (no numerical damping)."""
+    omega = 2 * np.pi * 500.0
+    a_q, a_v = np.array([[-omega ** 2]]), np.zeros((1, 1))
+    assert stability_limit(a_q, a_v, 10.0 / omega, rel_tol=1e-4) == pytest.approx(2.0 / omega, rel=2e-4)
+    assert spectral_radius(a_q, a_v, 1.0 / omega) == pytest.approx(1.0, abs=1e-9)
+
+
+def test_damper_limit_is_gamma_dt_one():
+    """A damper a = -γ v with the force at the predicted velocity v + dt a: besides the
+    neutral position (λ = 1), the map's characteristic polynomial is λ² - (1 - 3x/2) λ - x/2
+    (x = γ dt, derived by hand), with the root -1 at x = 1."""
+    gamma = 3.0e4
+    a_q, a_v = np.zeros((1, 1)), np.array([[-gamma]])
+    assert stability_limit(a_q, a_v, 5.0 / gamma, rel_tol=1e-4) == pytest.approx(1.0 / gamma, rel=2e-4)
+    x = 0.5
+    roots = np.roots([1.0, -(1.0 - 1.5 * x), -0.5 * x])
+    eig = np.sort_complex(np.linalg.eigvals(step_matrix(a_q, a_v, x / gamma)))
+    np.testing.assert_allclose(eig, np.sort_complex(np.append(roots, 1.0)), atol=1e-12)
+    assert is_stable(a_q, a_v, 0.99 / gamma) and not is_stable(a_q, a_v, 1.01 / gamma)
+
+
+def test_case_beyond_the_limit_fails_with_the_limit_in_the_reason():
+    """At 10 km/h the creep damping puts the limit below the default step; the case fails
+    before any unit runs, naming the limit and what to set."""
+    case = load_scenario("scenarios/r60.yaml", overrides=[
+        "operation.speed_kmh=10", "operation.lateral_acceleration_mps2=null"]).cases()[0].to_dict()
+    with pytest.raises(SimulationFailure, match=r"stability limit of 3\.\de-05 s.*set solver\.time_step_s"):
+        settle_case(case)

@@ -1,0 +1,98 @@
+"""Linear stability of the explicit integrator at a settled state.
+
+The integrator (``kernel.integrate_kernel``) is explicit: velocity Verlet with the
+velocity-dependent forces (creep forces, dampers, gyroscopic terms) evaluated at the
+predicted end-of-step velocity ``v + dt a``. The creep forces act on the light rims like
+dampers of rate ``γ ≈ G a b C / (V m)``, which grows as the speed falls; for a damper the
+scheme is stable while ``γ dt < 1``. Beyond its step limit the integration does not blow up
+at once: it settles into a small limit cycle that corrupts the wear without any failure, so
+the limit is computed instead of hoped for.
+
+Method: linearise the accelerations ``a(q, v)`` of the full model (contact included) at the
+settled state by central differences, ``A_q = ∂a/∂q``, ``A_v = ∂a/∂v``. One step maps the
+deviations ``(q, v, a)`` linearly:
+
+    q' = q + dt v + dt²/2 a,   a' = A_q q' + A_v (v + dt a),   v' = v + dt/2 (a + a').
+
+The step is stable when the spectral radius of that map is at most ``exp(σ dt)``, σ the
+largest growth rate of the linearised continuous system (the eigenvalues ``s`` of
+``[[0, I], [A_q, A_v]]``; the free spin angles give s = 0, rigid rotations). σ > 0 is a
+*physical* instability of the steady state, which the step reproduces rather than causes:
+falling friction (Polach's μ(w) in saturated creep) can feed a rim mode, e.g. 98 Hz growing
+at 48 1/s at R = 60 m and 40 km/h. The ETC linearises about a steady state, so a state that
+grows by more than a factor e within a run is not a valid starting point either.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from tramwear_cli.simulation.setup import KernelInputs
+from tramwear_cli.simulation.steady import accelerations
+
+STABLE_RADIUS_TOL = 1.0e-6
+"""Spectral radius above 1 + this is unstable (rounding leaves the neutral modes at 1 ± 1e-9)."""
+
+POSITION_STEP_M = 1.0e-8
+VELOCITY_STEP_MPS = 1.0e-6
+"""Central-difference steps of the linearisation (the contact is smooth at these scales)."""
+
+
+def linearise(inputs: KernelInputs, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(A_q, A_v)``: Jacobians of the accelerations with respect to q and v at (q, v)."""
+    n = len(q)
+    a_q = np.empty((n, n))
+    a_v = np.empty((n, n))
+    for j in range(n):
+        e = np.zeros(n)
+        e[j] = POSITION_STEP_M
+        a_q[:, j] = (accelerations(inputs, q + e, v) - accelerations(inputs, q - e, v)) / (2.0 * POSITION_STEP_M)
+        e[j] = VELOCITY_STEP_MPS
+        a_v[:, j] = (accelerations(inputs, q, v + e) - accelerations(inputs, q, v - e)) / (2.0 * VELOCITY_STEP_MPS)
+    return a_q, a_v
+
+
+def step_matrix(a_q: np.ndarray, a_v: np.ndarray, dt: float) -> np.ndarray:
+    """The integrator's one-step map of the deviations (q, v, a) (module docstring)."""
+    n = a_q.shape[0]
+    eye = np.eye(n)
+    zero = np.zeros((n, n))
+    to_q = np.hstack([eye, dt * eye, 0.5 * dt * dt * eye])
+    to_v_predicted = np.hstack([zero, eye, dt * eye])
+    to_a = a_q @ to_q + a_v @ to_v_predicted
+    to_v = np.hstack([zero, eye, 0.5 * dt * eye]) + 0.5 * dt * to_a
+    return np.vstack([to_q, to_v, to_a])
+
+
+def spectral_radius(a_q: np.ndarray, a_v: np.ndarray, dt: float) -> float:
+    return float(np.abs(np.linalg.eigvals(step_matrix(a_q, a_v, dt))).max())
+
+
+def growth_rate(a_q: np.ndarray, a_v: np.ndarray) -> tuple[float, float]:
+    """``(σ, f)``: largest real part (1/s) of the continuous system's eigenvalues and the
+    frequency (Hz) of that mode."""
+    n = a_q.shape[0]
+    system = np.block([[np.zeros((n, n)), np.eye(n)], [a_q, a_v]])
+    s = np.linalg.eigvals(system)
+    k = int(np.argmax(s.real))
+    return float(s[k].real), float(abs(s[k].imag) / (2.0 * np.pi))
+
+
+def is_stable(a_q: np.ndarray, a_v: np.ndarray, dt: float, sigma: float = 0.0) -> bool:
+    """True if the step adds no growth to the system's own (``sigma`` from :func:`growth_rate`)."""
+    return spectral_radius(a_q, a_v, dt) <= math.exp(max(sigma, 0.0) * dt) + STABLE_RADIUS_TOL
+
+
+def stability_limit(a_q: np.ndarray, a_v: np.ndarray, dt_unstable: float, sigma: float = 0.0,
+                    rel_tol: float = 0.01) -> float:
+    """Largest stable step below ``dt_unstable`` (s), by bisection to ``rel_tol``."""
+    lo, hi = 0.0, float(dt_unstable)
+    while hi - lo > rel_tol * hi:
+        mid = 0.5 * (lo + hi)
+        if is_stable(a_q, a_v, mid, sigma):
+            lo = mid
+        else:
+            hi = mid
+    return lo
