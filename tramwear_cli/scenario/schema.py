@@ -111,11 +111,13 @@ class SolverModel(_Section):
     (benchmarks/convergence.py, R = 60 m case D; figures in docs/simulation.md)."""
 
     time_step_s: Number = Field(4.0e-5, gt=0.0, le=1.0e-3)
-    """Integrator time step (s). Halving 5e-5 s changed E by 4.1 % of max |E|."""
-    fastsim_grid: tuple[Annotated[Integer, Field(ge=2, le=100)], Annotated[Integer, Field(ge=2, le=100)]] = (20, 10)
-    """FASTSIM elements [nx along the rolling direction, ny across]. E's amplitude converges to
-    first order in nx (6 % below the 40×40 value at nx = 20, 12 % at nx = 10), the normalised
-    ETC to 1.5 %; ny hardly matters."""
+    """Integrator time step (s). At R = 60 m E changes by 0.1 % of max |E| from 1e-5 to 8e-5 s;
+    the stability limit is checked per case (8.5e-5 s at 22.5 km/h, 3.8e-5 s at 10 km/h: it
+    falls with the speed) and a case beyond it fails with the limit in its reason."""
+    fastsim_grid: tuple[Annotated[Integer, Field(ge=2, le=100)], Annotated[Integer, Field(ge=2, le=100)]] = (12, 6)
+    """FASTSIM elements [nx along the rolling direction, ny across]. E converges at second order:
+    12×6 is within 2.1 % of max |E| of the 40×20 value (front inner wheel; 0.9 % front outer),
+    24×12 within 1.5 %."""
     settle_s: Number = Field(0.3, ge=0.0, le=60.0)
     """True dynamics run from the Newton steady state before the OOR is applied (s): a check
     that the state is steady (the steady state itself does not depend on it)."""
