@@ -61,16 +61,14 @@ def test_halving_the_time_step(reference):
 
 @pytest.mark.slow
 def test_refining_the_fastsim_grid_keeps_the_normalised_curve(reference, fine_grid):
-    raw, normalised = _changes(reference, fine_grid)
+    _, normalised = _changes(reference, fine_grid)
     assert normalised < NORMALISED_TOLERANCE
-    # The amplitude converges to first order in nx (measured: 11.7 % at nx = 10, 6.1 % at
-    # nx = 20 against nx = 40); the shape is converged far better. Report the raw change.
-    print(f"raw change of E under grid refinement: {100 * raw:.1f} % of max |E|")
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="issue 4: E's amplitude converges to first order in the FASTSIM nx; "
-                          "doubling the default grid changes it by ≈ 6 % of max |E|", strict=False)
 def test_refining_the_fastsim_grid_changes_e_by_less_than_5_percent(reference, fine_grid):
+    """The patch wear converges at second order in the grid (wear.kth): doubling the default
+    12x6 grid changed E by 1.0 % (front outer) and 1.5 % (front inner) of max |E|."""
     raw, _ = _changes(reference, fine_grid)
+    print(f"raw change of E under grid refinement: {100 * raw:.1f} % of max |E|")
     assert raw < TOLERANCE

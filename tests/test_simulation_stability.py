@@ -39,3 +39,19 @@ def test_case_beyond_the_limit_fails_with_the_limit_in_the_reason():
         "operation.speed_kmh=10", "operation.lateral_acceleration_mps2=null"]).cases()[0].to_dict()
     with pytest.raises(SimulationFailure, match=r"stability limit of 3\.\de-05 s.*set solver\.time_step_s"):
         settle_case(case)
+
+
+def test_physical_growth_is_told_apart_from_numerical_instability():
+    """A negatively damped oscillator (a = -ω² q + 2ζω v, ζ > 0: it grows at ζω): growth_rate
+    finds σ = ζω and f = ω√(1-ζ²)/2π; a small step only reproduces that growth (stable in the
+    sense of adding none), a step beyond ω dt = 2 adds its own."""
+    from tramwear_cli.simulation.stability import growth_rate
+
+    omega, zeta = 2 * np.pi * 60.0, 0.01
+    a_q, a_v = np.array([[-omega ** 2]]), np.array([[2 * zeta * omega]])
+    sigma, freq = growth_rate(a_q, a_v)
+    assert sigma == pytest.approx(zeta * omega, rel=1e-9)
+    assert freq == pytest.approx(60.0 * np.sqrt(1 - zeta ** 2), rel=1e-9)
+    assert not is_stable(a_q, a_v, 1e-4)                 # grows, judged without the physics
+    assert is_stable(a_q, a_v, 1e-4, sigma)              # ... but the step adds no growth
+    assert not is_stable(a_q, a_v, 2.2 / omega, sigma)

@@ -17,10 +17,11 @@ deviations ``(q, v, a)`` linearly:
 The step is stable when the spectral radius of that map is at most ``exp(σ dt)``, σ the
 largest growth rate of the linearised continuous system (the eigenvalues ``s`` of
 ``[[0, I], [A_q, A_v]]``; the free spin angles give s = 0, rigid rotations). σ > 0 is a
-*physical* instability of the steady state, which the step reproduces rather than causes:
-falling friction (Polach's μ(w) in saturated creep) can feed a rim mode, e.g. 98 Hz growing
-at 48 1/s at R = 60 m and 40 km/h. The ETC linearises about a steady state, so a state that
-grows by more than a factor e within a run is not a valid starting point either.
+*physical* instability of the state, which the step reproduces rather than causes. The ETC
+linearises about a steady state, so a state with a mode that grows by more than a factor e
+within a run is not a valid starting point either (measured: R = 60 m at 40 km/h, where
+Newton's method finds no steady state and a 98 Hz mode grows at 48 1/s, also with Coulomb
+friction at 13 1/s; axle stiffness factor 2.0, a 60 Hz mode at 1.2–1.7 1/s).
 """
 
 from __future__ import annotations

@@ -138,17 +138,19 @@ def settle_case(case: dict) -> SettledState:
     state = run(inputs, q0, np.zeros_like(q0), n_relax, extra_damping=damping)
     _check(state, "settling (dynamic relaxation)")
     q, v = state.q, state.v
+    steady = False
     for _ in range(NEWTON_ATTEMPTS):
         q_try, v_try, newton_residual = steady_state(inputs, state.q, state.v)
         if newton_residual < STEADY_RESIDUAL_TOL:
             q, v = q_try, v_try
+            steady = True
             break
         # Newton's basin is limited by contact patches that appear or vanish nearby: relax
         # a little further and try again; without success keep the relaxed state.
         state = run(inputs, state.q, state.v, n_relax // 3 + 1, extra_damping=damping)
         _check(state, "settling (dynamic relaxation)")
         q, v = state.q, state.v
-    _check_stability(inputs, q, v)
+    _check_stability(inputs, q, v, steady)
     n_dynamic = max(1, int(round(inputs.settle_s / inputs.dt)))
     settled = run(inputs, q, v, n_dynamic)
     _check(settled, "settling")
@@ -162,19 +164,22 @@ def settle_case(case: dict) -> SettledState:
         wall_time_s=time.perf_counter() - t0)
 
 
-def _check_stability(inputs: KernelInputs, q: np.ndarray, v: np.ndarray) -> None:
-    """Fail the case if its steady state is dynamically unstable (a mode growing by more than
-    a factor e over settling and one unit's run), or if the time step is beyond the explicit
+def _check_stability(inputs: KernelInputs, q: np.ndarray, v: np.ndarray, steady: bool) -> None:
+    """Fail the case if its state is dynamically unstable (a mode growing by more than a
+    factor e over settling and one unit's run), or if the time step is beyond the explicit
     integrator's stability limit there (``simulation.stability``): past the limit the run
-    would not blow up but carry a numerical limit cycle into the wear."""
+    would not blow up but carry a numerical limit cycle into the wear. ``steady``: Newton's
+    method reached the steady state (else q, v is the relaxed state)."""
     a_q, a_v = linearise(inputs, q, v)
     sigma, freq = growth_rate(a_q, a_v)
     run_time = inputs.settle_s + inputs.transient_s + recording_steps(inputs, inputs.revolutions) * inputs.dt
     if sigma * run_time > 1.0:
+        where = ("the steady curving state is dynamically unstable" if steady else
+                 "no steady curving state found (Newton's method did not converge) and the relaxed "
+                 "state is dynamically unstable")
         raise SimulationFailure(
-            f"the steady curving state is dynamically unstable: a {freq:.0f} Hz mode grows at "
-            f"{sigma:.3g} 1/s (e.g. falling friction feeding a rim mode); the ETC needs a stable "
-            f"state to linearise about")
+            f"{where}: a {freq:.0f} Hz mode grows at {sigma:.3g} 1/s (self-excited vibration); the "
+            f"ETC needs a stable state to linearise about")
     if is_stable(a_q, a_v, inputs.dt, sigma):
         return
     limit = stability_limit(a_q, a_v, inputs.dt, sigma)
