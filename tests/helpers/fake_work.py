@@ -114,7 +114,8 @@ def run_unit(case: dict, settled: SettledState, wheel: str, orders: list[int]) -
                     normal_force_mean_n=46e3, normal_force_min_n=40e3, normal_force_max_n=52e3,
                     creepage_x_mean=1e-4, creepage_y_mean=5e-3, spin_mean_1pm=0.1,
                     patches_mean=1.5, patches_max=2.0, revolutions=case["solver"]["revolutions"],
-                    time_step_s=case["solver"]["time_step_s"], sim_time_s=1.0, wall_time_s=0.01,
+                    time_step_s=case["solver"]["time_step_s"], settle_residual_rate=1e-8,
+                    sim_time_s=1.0, wall_time_s=0.01,
                 )
             )
     return pd.DataFrame(rows)

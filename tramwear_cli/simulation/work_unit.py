@@ -39,7 +39,7 @@ RELAXATION_S = 0.3
 (``simulation.steady``) finds the steady state itself; ``solver.settle_s`` then runs the true
 dynamics from it (a check that the state is steady, and decay of what Newton left)."""
 
-NEWTON_ATTEMPTS = 4
+NEWTON_ATTEMPTS = 16
 STEADY_RESIDUAL_TOL = 1.0e-3
 """Largest acceleration (m/s², rad/s²) of a Newton result accepted as the steady state."""
 
@@ -262,6 +262,7 @@ def run_unit(case: dict, settled: SettledState, wheel: str, orders) -> pd.DataFr
             }
             row.update(_stat_values(out.stats[w]))
             row.update({"revolutions": float(out.revolutions[w]), "time_step_s": inputs.dt,
+                        "settle_residual_rate": settled.residual_rate,
                         "sim_time_s": sim_time, "wall_time_s": wall})
             rows.append(row)
     return pd.DataFrame(rows)

@@ -33,6 +33,7 @@ UNIT_SCHEMA = pa.schema(
         ("patches_max", pa.float64()),
         ("revolutions", pa.float64()),
         ("time_step_s", pa.float64()),
+        ("settle_residual_rate", pa.float64()),  # largest rate (m/s, rad/s) left after settling
         ("sim_time_s", pa.float64()),
         ("wall_time_s", pa.float64()),
     ]
