@@ -116,7 +116,7 @@ class SolverModel(_Section):
     falls with the speed) and a case beyond it fails with the limit in its reason."""
     fastsim_grid: tuple[Annotated[Integer, Field(ge=2, le=100)], Annotated[Integer, Field(ge=2, le=100)]] = (12, 6)
     """FASTSIM elements [nx along the rolling direction, ny across]. E converges at second order:
-    12×6 is within 2.1 % of max |E| of the 40×20 value (front inner wheel; 0.9 % front outer),
+    12×6 is within 2.1 % of max |E| of the 40×20 value (front inner wheel; 1.0 % front outer),
     24×12 within 1.5 %."""
     settle_s: Number = Field(0.3, ge=0.0, le=60.0)
     """True dynamics run from the Newton steady state before the OOR is applied (s): a check

@@ -449,6 +449,7 @@ def accelerations_kernel(q, v, a0, AK, AC, Bw, rim_map, rim_centre, side, rail_d
                    rail_dpsi, np.zeros(n), np.zeros(4), np.zeros(4), np.zeros(4), 0.0, par,
                    wear_params, False, nx, ny, w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1,
                    r_d2, np.zeros((MAX_PATCHES, N_SEARCH_FIELDS)), np.zeros((4, w_dr.size)),
-                   np.zeros((4, N_CACHE_FIELDS)), np.zeros((4, MAX_PATCHES, K_SIZE)), np.zeros(4, dtype=np.int64), np.zeros(6),
-                   np.zeros(6), np.zeros(6), np.zeros(ne), np.zeros(ne), np.zeros(ne),
-                   np.zeros(ne), np.zeros(ne), np.zeros(ne), np.zeros(4))
+                   np.zeros((4, N_CACHE_FIELDS)), np.zeros((4, MAX_PATCHES, K_SIZE)),
+                   np.zeros(4, dtype=np.int64), np.zeros(6), np.zeros(6), np.zeros(6),
+                   np.zeros(ne), np.zeros(ne), np.zeros(ne), np.zeros(ne), np.zeros(ne), np.zeros(ne),
+                   np.zeros(4))

@@ -19,9 +19,9 @@ largest growth rate of the linearised continuous system (the eigenvalues ``s`` o
 ``[[0, I], [A_q, A_v]]``; the free spin angles give s = 0, rigid rotations). σ > 0 is a
 *physical* instability of the state, which the step reproduces rather than causes. The ETC
 linearises about a steady state, so a state with a mode that grows by more than a factor e
-within a run is not a valid starting point either (measured: R = 60 m at 40 km/h, where
-Newton's method finds no steady state and a 98 Hz mode grows at 48 1/s, also with Coulomb
-friction at 13 1/s; axle stiffness factor 2.0, a 60 Hz mode at 1.2–1.7 1/s).
+within a run is not a valid starting point either (found in the shipped studies: R = 60 m at
+40 km/h, 642 Hz growing at 66 1/s; configuration C, 293 Hz at 125 1/s; axle stiffness factor
+2.0, 60 Hz at 1.2 1/s).
 """
 
 from __future__ import annotations
