@@ -64,11 +64,16 @@ def steady_state(inputs: KernelInputs, q0: np.ndarray, v0: np.ndarray) -> tuple[
     for _ in range(NEWTON_MAX_ITERATIONS):
         if np.abs(r).max() < RESIDUAL_TOL:
             break
+        # Central differences: with forward ones the Jacobian's error stalled Newton's method
+        # at 1e-2–1e-1 m/s² where the rims' torsion balances saturated longitudinal creep
+        # (friction III/IV, solid axle); central ones converge there too.
         J = np.empty((len(r), len(x)))
         for j in range(len(x)):
             xp = x.copy()
+            xm = x.copy()
             xp[j] += steps[j]
-            J[:, j] = (residual(xp) - r) / steps[j]
+            xm[j] -= steps[j]
+            J[:, j] = (residual(xp) - residual(xm)) / (2.0 * steps[j])
         dx = np.linalg.lstsq(J, -r, rcond=1e-12)[0]
         alpha = 1.0
         while alpha > 1.0 / 256.0:  # backtracking on the sum of squares
