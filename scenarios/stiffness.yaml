@@ -4,7 +4,6 @@
 # the baseline 21 / 50 Hz become 14.8 / 35.4 Hz (c_eff 0.5), 25.7 / 61.2 Hz (1.5) and
 # 29.7 / 70.7 Hz (2.0). A growth peak that follows them is caused by the bridge bending.
 # Front wheels excited (IRW: each wheel's ETC uses only its own OOR); solver defaults.
-# The 2.0 case fails as dynamically unstable (a 60 Hz mode grows; docs/findings.md).
 name: stiffness
 description: >
   Configuration D, R = 60 m at 0.65 m/s², friction I, baseline profile on Ri60N;

@@ -20,8 +20,7 @@ largest growth rate of the linearised continuous system (the eigenvalues ``s`` o
 *physical* instability of the state, which the step reproduces rather than causes. The ETC
 linearises about a steady state, so a state with a mode that grows by more than a factor e
 within a run is not a valid starting point either (found in the shipped studies: R = 60 m at
-40 km/h, 642 Hz growing at 66 1/s; configuration C, 293 Hz at 125 1/s; axle stiffness factor
-2.0, 60 Hz at 1.2 1/s).
+40 km/h, 642 Hz growing at 66 1/s; configuration C, 293 Hz at 125 1/s).
 """
 
 from __future__ import annotations
