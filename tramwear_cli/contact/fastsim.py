@@ -54,6 +54,15 @@ from .kalker import kalker_coefficients_kernel
 MAX_FRICTION_ITERATIONS = 30
 
 
+@numba.njit(cache=True, inline="always")
+def _exp_update(e, xs, fric_B, w_new):
+    """exp(-B w_new) from e = exp(-B w_old) and xs = -B (w_new - w_old): e exp(xs) by its
+    4-term series when |xs| < 0.01 (relative error < 5e-10), else exp directly."""
+    if abs(xs) < 0.01:
+        return e * (1.0 + xs * (1.0 + xs * (0.5 + xs * (1.0 / 6.0))))
+    return math.exp(-fric_B * w_new)
+
+
 @numba.njit(cache=True)
 def fastsim_kernel(a, b, normal_force, G, C11, C22, C23, mu0, fric_A, fric_B, speed,
                    flex_factor, xi_x, xi_y, phi, nx, ny, p, q, vs, slip, dx, xc):
@@ -137,11 +146,7 @@ def fastsim_kernel(a, b, normal_force, G, C11, C22, C23, mu0, fric_A, fric_B, sp
                         w = 2.0 * w_prev - w_prev2
                         if w < 0.0:
                             w = 0.0
-                        xs = -fric_B * (w - w_prev)
-                        if abs(xs) < 0.01:
-                            e = e_prev * (1.0 + xs * (1.0 + xs * (0.5 + xs * (1.0 / 6.0))))
-                        else:
-                            e = math.exp(-fric_B * w)
+                        e = _exp_update(e_prev, -fric_B * (w - w_prev), fric_B, w)
                     elif w_prev > 0.0:
                         w = w_prev
                         e = e_prev
@@ -161,11 +166,7 @@ def fastsim_kernel(a, b, normal_force, G, C11, C22, C23, mu0, fric_A, fric_B, sp
                         if w_new < 0.0:
                             w_new = 0.0
                         dwi = w_new - w
-                        xs = -fric_B * dwi  # exp(-B w_new) = e exp(xs)
-                        if abs(xs) < 0.01:
-                            e *= 1.0 + xs * (1.0 + xs * (0.5 + xs * (1.0 / 6.0)))
-                        else:
-                            e = math.exp(-fric_B * w_new)
+                        e = _exp_update(e, -fric_B * dwi, fric_B, w_new)
                         w = w_new
                         it += 1
                         # Newton's error after this step is ~ (f''/2f') dw^2

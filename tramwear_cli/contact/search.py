@@ -150,12 +150,20 @@ def _wheel_point(a, dr, d1, r0, dr_extra, u, zc, cg, sg, tpsi, cpsi, spsi):
 
 
 @numba.njit(cache=True, inline="always")
-def _gap_at(i, w_s0, w_ds, w_dr, w_d1, r_s0, r_ds, r_z, r_d1, r0, dr_extra, u, zc, cg, sg, tpsi, cpsi, spsi):
+def _gap_and_s_at(i, w_s0, w_ds, w_dr, w_d1, r_s0, r_ds, r_z, r_d1, r0, dr_extra, u, zc, cg, sg, tpsi, cpsi,
+                  spsi):
+    """Vertical gap (m) at wheel sample i and its rail coordinate s (m); inf outside the table."""
     if i < 0 or i >= len(w_dr):
-        return math.inf
+        return math.inf, math.inf
     a = w_s0 + i * w_ds
     s, z, _ = _wheel_point(a, w_dr[i], w_d1[i], r0, dr_extra, u, zc, cg, sg, tpsi, cpsi, spsi)
-    return z - _rail_height(r_s0, r_ds, r_z, r_d1, s)
+    return z - _rail_height(r_s0, r_ds, r_z, r_d1, s), s
+
+
+@numba.njit(cache=True, inline="always")
+def _gap_at(i, w_s0, w_ds, w_dr, w_d1, r_s0, r_ds, r_z, r_d1, r0, dr_extra, u, zc, cg, sg, tpsi, cpsi, spsi):
+    return _gap_and_s_at(i, w_s0, w_ds, w_dr, w_d1, r_s0, r_ds, r_z, r_d1, r0, dr_extra, u, zc, cg, sg, tpsi,
+                         cpsi, spsi)[0]
 
 
 @numba.njit(cache=True)
@@ -400,10 +408,8 @@ def _search(w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
             if use_cache and cache_gap[i] > bound:
                 g = math.inf  # certainly no interpenetration (positive gap)
             elif refill:
-                a = w_s0 + i * w_ds
-                s_i, z_i, _ = _wheel_point(a, w_dr[i], w_d1[i], r0, dr_extra, u, zc, cg, sg, tpsi, cpsi,
-                                           spsi)
-                g = z_i - _rail_height(r_s0, r_ds, r_z, r_d1, s_i)
+                g, s_i = _gap_and_s_at(i, w_s0, w_ds, w_dr, w_d1, r_s0, r_ds, r_z, r_d1, r0, dr_extra, u, zc,
+                                       cg, sg, tpsi, cpsi, spsi)
                 if g == math.inf and r_s0 - GAP_CACHE_EDGE_M <= s_i <= r_end + GAP_CACHE_EDGE_M:
                     cache_gap[i] = -math.inf  # next to the rail's ends: always evaluate
                 else:
