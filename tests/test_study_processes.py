@@ -113,3 +113,44 @@ def test_the_readme_python_api_example_is_a_guarded_script():
     block = readme.split("## Python API", 1)[1].split("```python", 1)[1].split("```", 1)[0]
     compile(block, "README.md", "exec")
     assert 'if __name__ == "__main__":' in block and "execute_run(" in block.split("def main", 1)[1]
+
+
+POOL_START = """
+import os, sys, threading, time
+from pathlib import Path
+from tramwear_cli.study.backends import LocalPool
+
+
+def main():
+    gate = Path(sys.argv[1])
+    opened = []
+    def open_gate():
+        gate.touch()
+        opened.append(time.monotonic())
+    threading.Timer(2.0, open_gate).start()
+    pool = LocalPool(2, "helpers.gated_work", None)
+    returned = time.monotonic()
+    ran = [pool.submit(os.getpid).result(timeout=120) for _ in range(4)]
+    pool.close()
+    print("tasks run:", len(ran))
+    print("returned before the workers were ready:", not opened or returned < opened[0])
+
+
+if __name__ == "__main__":
+    main()
+"""
+
+
+def test_the_pool_starts_while_this_process_works(tmp_path):
+    """Issue 14 point 15: starting a local worker waits until the fork server (or the worker)
+    has imported the work functions; the pool must start beside this process, which settles
+    the first case meanwhile, not block it. The work module here cannot be imported until a
+    timer opens its gate 2 s later, so a blocking start returns only after the gate opened."""
+    gate = tmp_path / "gate"
+    script = tmp_path / "pool_start.py"
+    script.write_text(POOL_START)
+    result = subprocess.run([sys.executable, str(script), str(gate)], env=dict(ENV, TRAMWEAR_GATE=str(gate)),
+                            cwd=tmp_path, capture_output=True, text=True, timeout=180)
+    assert result.returncode == 0, result.stderr
+    assert "tasks run: 4" in result.stdout  # the pool works once the gate is open
+    assert "returned before the workers were ready: True" in result.stdout, result.stdout

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import threading
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from multiprocessing import get_all_start_methods, get_context
 from typing import Callable
@@ -87,12 +88,24 @@ class LocalPool(Backend):
     the main script, this module and the work functions once (``multiprocessing``'s
     forkserver with a preload) instead of each spawned worker importing them again (≈2 s
     of CPU each, taken from the settling on a two-core machine). A forked worker inherits
-    the server's environment, so the initializer sets this process's."""
+    the server's environment, so the initializer sets this process's.
+
+    The pool is started from a thread: starting a worker waits until the fork server has
+    imported everything (≈1.3 s), and this process settles the first case meanwhile
+    instead of waiting (issue 14: the wait was 3 % of a 12-unit run on two workers)."""
 
     settles_in_parent = True
 
     def __init__(self, jobs: int, work_module: str, warm_case: dict | None):
         self.window = 2 * jobs
+        self.pool: ProcessPoolExecutor | None = None
+        self.started: list[Future] = []
+        self._start_error: BaseException | None = None
+        self._starting = threading.Thread(target=self._start, args=(jobs, work_module, warm_case),
+                                          name="tramwear-pool-start", daemon=True)
+        self._starting.start()
+
+    def _start(self, jobs: int, work_module: str, warm_case: dict | None) -> None:
         saved = {name: os.environ.get(name) for name in WORKER_ENV}
         os.environ.update(WORKER_ENV)  # the workers (and the fork server) start with it, before numba is imported
         try:
@@ -101,6 +114,8 @@ class LocalPool(Backend):
                                             initargs=(work_module, warm_case, dict(os.environ), os.getpid()))
             # each submit to a pool without an idle worker starts one now
             self.started = [self.pool.submit(os.getpid) for _ in range(jobs)]
+        except BaseException as exc:  # noqa: BLE001 - raised again in the thread that uses the pool
+            self._start_error = exc
         finally:
             for name, value in saved.items():
                 if value is None:
@@ -108,16 +123,27 @@ class LocalPool(Backend):
                 else:
                     os.environ[name] = value
 
+    def _ready(self) -> ProcessPoolExecutor:
+        """The pool, once the starting thread has made it (its error raised here)."""
+        self._starting.join()
+        if self._start_error is not None:
+            raise self._start_error
+        return self.pool
+
     def submit(self, fn: Callable, *args, label: str = "") -> Future:
-        return self.pool.submit(fn, *args)
+        return self._ready().submit(fn, *args)
 
     def wait_first(self, futures: set) -> tuple[set, set]:
         return wait(futures, return_when=FIRST_COMPLETED)
 
     def workers_started(self) -> bool:
+        self._starting.join()
         return any(f.done() and f.exception() is None for f in self.started)
 
     def cancel(self) -> None:
+        self._starting.join()
+        if self.pool is None:
+            return
         processes = list(getattr(self.pool, "_processes", {}).values())  # no public way to stop running tasks
         self.pool.shutdown(wait=False, cancel_futures=True)
         for process in processes:
@@ -128,6 +154,7 @@ class LocalPool(Backend):
         self.pool = None
 
     def close(self) -> None:
+        self._starting.join()
         if self.pool is not None:
             self.pool.shutdown(wait=True)
 
