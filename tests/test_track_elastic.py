@@ -21,6 +21,7 @@ from tramwear_cli.vehicle import model_from_case
 from tramwear_cli.wheels import WHEELS
 
 ELASTIC = {"support": "elastic"}
+VISCOUS = {"support": "elastic", "support_damping_model": "viscous"}
 
 
 def test_rigid_default_adds_nothing_to_the_kernel_inputs():
@@ -63,6 +64,8 @@ def test_point_support_matches_the_beam_on_elastic_foundation():
 def test_schema_defaults_are_the_embedded_track_values():
     t = CaseModel().track
     s = EMBEDDED_TRACK
+    assert t.support_damping_model == "hysteretic"
+    assert t.support_loss_factor == 0.75 * 0.25   # ¾ η of the embedding compound (point_support)
     for value, ref in ((t.rail_mass_vertical_kg, s.vertical_mass), (t.rail_mass_lateral_kg, s.lateral_mass),
                        (t.support_stiffness_vertical_n_per_m, s.vertical_stiffness),
                        (t.support_stiffness_lateral_n_per_m, s.lateral_stiffness),
@@ -73,8 +76,9 @@ def test_schema_defaults_are_the_embedded_track_values():
 
 def test_isolated_rail_mass_mode_is_sqrt_k_over_m():
     """Without the contact the rail masses are decoupled from the vehicle: each is a mass on
-    its spring and dashpot, a mode at |s| = √(k/m) labelled with its wheel and direction."""
-    track = CaseModel(track=ELASTIC).track
+    its spring and dashpot (``viscous``), a mode at |s| = √(k/m) labelled with its wheel and
+    direction."""
+    track = CaseModel(track=VISCOUS).track
     sup = support_of(track)
     model = with_rail_masses(model_from_case(CaseModel()), sup)
     Minv = np.linalg.inv(model.M)
@@ -90,11 +94,14 @@ def test_isolated_rail_mass_mode_is_sqrt_k_over_m():
             assert x.damping_ratio == pytest.approx(c / (2 * math.sqrt(k * m)), rel=1e-9)
 
 
-def test_elastic_track_appends_two_coordinates_per_wheel():
-    inputs = kernel_inputs(CaseModel(track=ELASTIC))
+@pytest.mark.parametrize("track, n_arms", [(VISCOUS, 0), (ELASTIC, 8 * 3)])
+def test_elastic_track_appends_two_coordinates_per_wheel(track, n_arms):
+    """Two rail coordinates per wheel, then (hysteretic support) three Maxwell arms each."""
+    inputs = kernel_inputs(CaseModel(track=track))
     bare = model_from_case(CaseModel())
     model = inputs.model
-    assert model.n_dof == bare.n_dof + 8
+    assert model.n_dof == bare.n_dof + 8 + n_arms
+    assert len(model.internal_dofs) == len(bare.internal_dofs) + n_arms
     dofs = rail_dofs(model)
     assert np.array_equal(dofs, np.arange(bare.n_dof, bare.n_dof + 8).reshape(4, 2))
     assert np.array_equal(inputs.structure.rail_dof, dofs)
@@ -112,18 +119,28 @@ def test_bad_support_value_is_one_line_naming_key_and_choices():
 
 
 @pytest.mark.slow
-def test_settled_rail_deflection_is_load_over_stiffness():
+@pytest.mark.parametrize("track", [VISCOUS, ELASTIC])
+def test_settled_rail_deflection_is_load_over_stiffness(track):
     """At the settled curving state each rail mass is deflected by the wheel's contact force
-    over its support stiffness, vertically and laterally (static equilibrium of the rail)."""
+    over its static support stiffness, vertically and laterally (static equilibrium of the
+    rail): the stated k with dashpots, the chain's k₀ with the hysteretic support (its Maxwell
+    arms carry no static load)."""
     from tramwear_cli.simulation.steady import accelerations
     from tramwear_cli.simulation.work_unit import steady_curving_state
+    from tramwear_cli.track.elastic import support_chain
+    from tramwear_cli.vehicle import DEFAULT_PARAMETERS as P
 
-    case = CaseModel(track=ELASTIC)
+    case = CaseModel(track=track)
     inputs = kernel_inputs(case)
     q, v, steady = steady_curving_state(inputs)
     assert steady
     accelerations(inputs, q, v)    # fills the workspace's patches at (q, v)
     sup = support_of(case.track)
+    if sup.damping_model == "hysteretic":
+        static = lambda k: support_chain(k, sup.loss_factor, P.hysteretic_band_hz, P.hysteretic_arms).k0  # noqa: E731
+    else:
+        static = lambda k: k  # noqa: E731
+    k_vertical, k_lateral = static(sup.vertical_stiffness), static(sup.lateral_stiffness)
     ws = inputs.workspace
     for w in range(4):
         lateral = vertical = 0.0
@@ -135,9 +152,9 @@ def test_settled_rail_deflection_is_load_over_stiffness():
             lateral += fy * math.cos(d) - normal * side * math.sin(d)
             vertical += fy * side * math.sin(d) + normal * math.cos(d)
         j_y, j_z = inputs.structure.rail_dof[w]
-        assert q[j_z] == pytest.approx(-vertical / sup.vertical_stiffness, rel=1e-4)
-        assert q[j_y] == pytest.approx(-lateral / sup.lateral_stiffness, rel=1e-3, abs=1e-9)
-        assert vertical / sup.vertical_stiffness > 3e-4   # ≈ 0.5 mm under a tram wheel
+        assert q[j_z] == pytest.approx(-vertical / k_vertical, rel=1e-4)
+        assert q[j_y] == pytest.approx(-lateral / k_lateral, rel=1e-3, abs=1e-9)
+        assert vertical / k_vertical > 3e-4   # 0.8–1.2 mm under a tram wheel
 
 
 def test_rigid_track_keeps_its_case_id():
@@ -147,4 +164,8 @@ def test_rigid_track_keeps_its_case_id():
     assert plain == load_scenario("scenarios/r60.yaml", ["track.rail_mass_vertical_kg=500"]).cases()[0].case_id
     elastic = load_scenario("scenarios/r60.yaml", ["track.support=elastic"]).cases()[0].case_id
     heavier = load_scenario("scenarios/r60.yaml", ["track.support=elastic", "track.rail_mass_vertical_kg=500"])
-    assert len({plain, elastic, heavier.cases()[0].case_id}) == 3
+    viscous = load_scenario("scenarios/r60.yaml", ["track.support=elastic", "track.support_damping_model=viscous"])
+    assert len({plain, elastic, heavier.cases()[0].case_id, viscous.cases()[0].case_id}) == 4
+    # The dashpot support is the elastic track of before track.support_damping_model existed
+    # (same bits): it keeps that id, the one the code gave r60 on the elastic track at 6fdc0be.
+    assert viscous.cases()[0].case_id == "95a87a0651ee"

@@ -44,6 +44,10 @@ _RAIL_SUPPORT_LEAVES = ("support",) + tuple(
     leaf for leaf in SECTIONS["track"].model_fields if leaf.startswith(("rail_", "support_")))
 """Keys of the elastic track (``track.support`` and its values): on a rigid track they act on
 nothing and stay out of the case id, so the ids of rigid-track cases stay those of before."""
+_SUPPORT_DAMPING_LEAVES = {"viscous": ("support_damping_vertical_n_s_per_m", "support_damping_lateral_n_s_per_m"),
+                           "hysteretic": ("support_loss_factor",)}
+"""The elastic track's keys that act with one ``track.support_damping_model`` only: with the
+other they stay out of the case id, and giving them where no elastic case uses them is an error."""
 
 
 class ScenarioError(ValueError):
@@ -235,6 +239,7 @@ def scenario_from_dict(
         seen_ids[case.case_id] = parameters
         cases.append(case)
 
+    _check_support_damping_keys(base, sweep, overridden, cases, source)
     base_dict = _plain(base_model.model_dump())
     return Scenario(
         name=name,
@@ -308,6 +313,29 @@ def _resolve(model: CaseModel, where: str, base_dir: Path, overridden: dict[str,
     return data
 
 
+def _check_support_damping_keys(base: dict, sweep: dict, overridden: dict[str, str], cases: list[Case],
+                                source: str) -> None:
+    """A damping key of the elastic track that the user gives must act in some case: the
+    dashpots only with ``support_damping_model: viscous``, the loss factor only with
+    ``hysteretic`` (a scenario without an elastic case is left alone, as for the other
+    support keys on a rigid track)."""
+    tracks = [case.data["track"] for case in cases if case.data["track"]["support"] == "elastic"]
+    if not tracks:
+        return
+    used = {track["support_damping_model"] for track in tracks}
+    given = set(base.get("track", {})) | {key.split(".", 1)[1] for key in sweep if key.startswith("track.")}
+    for model, leaves in _SUPPORT_DAMPING_LEAVES.items():
+        for leaf in leaves:
+            if leaf not in given or model in used:
+                continue
+            key = f"track.{leaf}"
+            where = (f"{overridden[key]}: {key}" if key in overridden else
+                     f"{source}: {'sweep' if key in sweep else 'base'}.{key}")
+            raise ScenarioError(
+                f"{where}: applies only with track.support_damping_model: {model}, but the elastic "
+                f"track here is {', '.join(sorted(used))}; remove the key or set track.support_damping_model: {model}")
+
+
 def _input_path(value: str, base_dir: Path) -> Path:
     """A file named in a scenario: ``~`` expanded, relative paths relative to the scenario."""
     candidate = Path(value).expanduser()
@@ -363,9 +391,18 @@ def _case_id(data: dict[str, Any]) -> str:
         section, leaf = key.split(".")
         if ident[section][leaf] == default:
             del ident[section][leaf]
-    if ident["track"].get("support", "rigid") == "rigid":
+    track = ident["track"]
+    if track.get("support", "rigid") == "rigid":
         for leaf in _RAIL_SUPPORT_LEAVES:
-            ident["track"].pop(leaf, None)
+            track.pop(leaf, None)
+    else:
+        damping_model = track.get("support_damping_model", "viscous")
+        for model, leaves in _SUPPORT_DAMPING_LEAVES.items():
+            if model != damping_model:
+                for leaf in leaves:
+                    track.pop(leaf, None)
+        if damping_model == "viscous":   # the only model before the key existed: those ids stay
+            track.pop("support_damping_model", None)
     if ident["contact"].get("wear_map", "jendel") not in _BUILTIN_WEAR_MAPS:
         ident["contact"]["wear_map"] = "sha256:" + hashlib.sha256(Path(ident["contact"]["wear_map"]).read_bytes()).hexdigest()
     for key, names in _PROFILE_KEYS.items():

@@ -19,7 +19,8 @@ from tramwear_cli.choices import check_choice
 from tramwear_cli.scenario.orders import parse_orders
 from tramwear_cli.scenario.values import FLEXIBILITIES, FRICTION_VARIANTS, WHEEL_NAMES, WHEELSETS
 from tramwear_cli.track.speed import DEFAULT_LATERAL_ACCELERATION_MPS2, curving_speed_mps, kmh_to_mps
-from tramwear_cli.track.support import EMBEDDED_TRACK, SUPPORTS
+from tramwear_cli.track.support import (EMBEDDED_POINT_LOSS_FACTOR, EMBEDDED_TRACK, MAX_HYSTERETIC_LOSS_FACTOR,
+                                        SUPPORT_DAMPING_MODELS, SUPPORTS)
 
 
 def _one_of(allowed: tuple[str, ...]):
@@ -82,9 +83,13 @@ class TrackModel(_Section):
     cant_mm: Number = Field(0.0, ge=0.0, le=200.0)
     """Cant: height of the outer rail above the inner (mm)."""
     support: Choice(SUPPORTS) = "rigid"
-    """``rigid``: ideal rigid rails; ``elastic``: under each wheel a rail mass on a support
-    spring and dashpot to ground, laterally and vertically (``track.elastic``; the values
-    below, defaults: 60R2 in an embedded rail system, docs/tram_data.md §13)."""
+    """``rigid``: ideal rigid rails; ``elastic``: under each wheel a rail mass on a damped
+    support spring to ground, laterally and vertically (``track.elastic``; the values below,
+    defaults: 60R2 in an embedded rail system, docs/tram_data.md §12.9)."""
+    support_damping_model: Choice(SUPPORT_DAMPING_MODELS) = "hysteretic"
+    """``hysteretic``: the support's loss factor ``support_loss_factor`` over the ETC band (Maxwell
+    arms; the stiffnesses below are its storage stiffness at 5 Hz); ``viscous``: the dashpots
+    ``support_damping_*`` (the model for ballasted track)."""
     rail_mass_vertical_kg: Number = Field(_two_digits(_EMB.vertical_mass), gt=0.0, le=1.0e4)
     """Effective rail mass per wheel moving vertically (kg; elastic support only)."""
     rail_mass_lateral_kg: Number = Field(_two_digits(_EMB.lateral_mass), gt=0.0, le=1.0e4)
@@ -93,10 +98,13 @@ class TrackModel(_Section):
     """Vertical point stiffness of the rail support under a wheel (N/m)."""
     support_stiffness_lateral_n_per_m: Number = Field(_two_digits(_EMB.lateral_stiffness), gt=0.0, le=1.0e10)
     """Lateral point stiffness of the rail support under a wheel (N/m)."""
+    support_loss_factor: Number = Field(EMBEDDED_POINT_LOSS_FACTOR, gt=0.0, le=MAX_HYSTERETIC_LOSS_FACTOR)
+    """Loss factor of the point support (``hysteretic`` only): ¾ × the foundation's (embedding
+    compound 0.25 → 0.1875)."""
     support_damping_vertical_n_s_per_m: Number = Field(_two_digits(_EMB.vertical_damping), ge=0.0, le=1.0e7)
-    """Vertical damping of the rail support under a wheel (N·s/m)."""
+    """Vertical damping of the rail support under a wheel (N·s/m; ``viscous`` only)."""
     support_damping_lateral_n_s_per_m: Number = Field(_two_digits(_EMB.lateral_damping), ge=0.0, le=1.0e7)
-    """Lateral damping of the rail support under a wheel (N·s/m)."""
+    """Lateral damping of the rail support under a wheel (N·s/m; ``viscous`` only)."""
 
 
 class OperationModel(_Section):

@@ -119,7 +119,8 @@ def kernel_inputs(case: CaseModel | Mapping, params: TramParameters = DEFAULT_PA
 def _kernel_inputs(track, operation, vehicle, contact, solver, params: TramParameters) -> KernelInputs:
     model = model_from_case(CaseModel(track=track, operation=operation, vehicle=vehicle), params)
     if track.support == "elastic":   # the rail masses become coordinates of q (track.elastic)
-        model = with_rail_masses(model, support_of(track))
+        model = with_rail_masses(model, support_of(track), band_hz=params.hysteretic_band_hz,
+                                 n_arms=params.hysteretic_arms)
     speed = model.speed_mps
     friction = FRICTION_VARIANTS[contact.friction]
     wheel_profile = load_wheel_profile(contact.wheel_profile, ds=WHEEL_SEARCH_STEP_M)

@@ -3,8 +3,12 @@
 The baseline track is rigid and ideal, as in the reference study (docs/design.md §3). Its only
 dissipation at the wheel–rail interface is the normal contact damping below. The optional
 elastic track (``track.support: elastic``) gives each wheel's rail contact point a rail mass
-on a support spring and damper to ground, laterally and vertically (``track.elastic``); its
-default values are those of a continuously supported embedded grooved rail, derived below.
+on a support spring to ground, laterally and vertically (``track.elastic``); its default
+values are those of a continuously supported embedded grooved rail, derived below. The
+support dissipates either with a constant loss factor over the ETC band (``hysteretic``, the
+default: the embedding compound is an elastomer, modelled like the vehicle's rubber) or
+through one dashpot per direction (``viscous``: the right loss at one frequency only; the
+model for the ballasted values, whose loss factor 1 is far outside a constant-loss chain).
 """
 
 from __future__ import annotations
@@ -37,6 +41,9 @@ response to a radius deviation; docs/simulation.md has its measured effect on E.
 
 SUPPORTS = ("rigid", "elastic")
 """Values of ``track.support``."""
+SUPPORT_DAMPING_MODELS = ("hysteretic", "viscous")
+"""Values of ``track.support_damping_model``: a constant loss factor over the band (Maxwell
+arms, ``track.elastic``) or one dashpot per direction."""
 
 
 def damping_ratio(damping: float, stiffness: float, mass: float) -> float:
@@ -47,7 +54,10 @@ def damping_ratio(damping: float, stiffness: float, mass: float) -> float:
 @dataclass(frozen=True)
 class RailSupport:
     """The rail under one wheel as a point mass on a spring–damper to ground, in each of the
-    lateral and vertical directions (SI: kg, N/m, N·s/m)."""
+    lateral and vertical directions (SI: kg, N/m, N·s/m). ``damping_model`` 'viscous': the
+    dashpots ``*_damping``; 'hysteretic': the springs have the loss factor ``loss_factor`` over
+    the band and the stiffnesses are their storage stiffness at its low end (``track.elastic``),
+    the dashpots are not used."""
 
     vertical_mass: float
     vertical_stiffness: float
@@ -55,6 +65,12 @@ class RailSupport:
     lateral_mass: float
     lateral_stiffness: float
     lateral_damping: float
+    damping_model: str = "viscous"
+    loss_factor: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.damping_model not in SUPPORT_DAMPING_MODELS:
+            raise ValueError(f"damping_model must be one of {SUPPORT_DAMPING_MODELS}, got {self.damping_model!r}")
 
     @property
     def vertical_frequency_hz(self) -> float:
@@ -93,7 +109,8 @@ class BeamOnFoundation:
         foundation loss factor η enters the same way: k_f(1 + iη) gives k(1 + i¾η), i.e. a
         dashpot c = ¾ η k/ω. Evaluated at the mass's own frequency ω_r = √(k/m) (= √(4/3) ω₀,
         independent of EI), c = 1.5 η k_f/(β ω_r): the right loss at the rail resonance, the
-        frequency at which the rail moves most."""
+        frequency at which the rail moves most. (The ``hysteretic`` support uses the loss
+        factor ¾ η itself at every frequency of the band instead of c.)"""
         beta = self.beta
         k = 2.0 * self.foundation_modulus / beta
         m = 1.5 * self.mass_per_length / beta
@@ -126,11 +143,16 @@ EMBEDDED_FOUNDATION_MODULUS_PA = 30.0e6
 Estimate: embedded rail systems (e.g. EDILON Corkelast ERS, whose brochure states continuous
 vertical and lateral support with tuneable stiffness but gives no figure) are designed for a
 rail deflection of the order of a millimetre under a tram wheel load; 30 MN/m² gives
-0.5 mm under a 29 kN wheel with the 60R2 section (k = 2 k_f/β = 58 MN/m). The lateral modulus
+0.8 mm under the 46 kN static wheel load with the 60R2 section (k = 2 k_f/β = 58 MN/m; 1.0 mm
+with the hysteretic support's static stiffness k₀ = 0.79 k, ``track.elastic``). The lateral modulus
 is taken equal (the compound encloses the rail on both sides; no measured value found)."""
 EMBEDDED_LOSS_FACTOR = 0.25
 """Loss factor of the embedding compound (polyurethane/cork elastomer). Estimate: of the order
 of a resilient rail pad's, 0.25 (Mathematical Problems in Engineering 2017, 5872419, Table 1)."""
+EMBEDDED_POINT_LOSS_FACTOR = 0.75 * EMBEDDED_LOSS_FACTOR
+"""Loss factor of the point support, ¾ η = 0.1875 (``BeamOnFoundation.point_support``: the
+foundation's k_f(1 + iη) gives the point stiffness k(1 + i¾η)); default of
+``track.support_loss_factor``."""
 
 EMBEDDED_TRACK = rail_support(
     BeamOnFoundation(STEEL_YOUNG_MODULUS_PA * RAIL_I_VERTICAL_M4, RAIL_MASS_PER_M,
@@ -170,7 +192,18 @@ BALLASTED_TRACK = rail_support(
     BeamOnFoundation(STEEL_YOUNG_MODULUS_PA * RAIL_I_LATERAL_M4, RAIL_MASS_PER_M,
                      0.5 * BALLAST_PAD_STIFFNESS_NPM / BALLAST_SLEEPER_SPACING_M, EMBEDDED_LOSS_FACTOR))
 """Alternative values for a ballasted tram track (docs/tram_data.md); set them with the
-``track.rail_*`` and ``track.support_*`` keys."""
+``track.rail_*`` and ``track.support_*`` keys and ``track.support_damping_model: viscous``:
+the ballast's loss (η = 1, friction between the grains and radiation into the ground rather
+than a material's constant loss) is beyond what a constant-loss chain represents
+(``MAX_HYSTERETIC_LOSS_FACTOR``)."""
+
+MAX_HYSTERETIC_LOSS_FACTOR = 0.5
+"""Largest ``track.support_loss_factor``. Causality makes a constant loss η stiffen the support
+by (f₂/f₁)^α, tan(απ/2) = η, across the band: up to η = 0.5 the 3-arm chain holds η within
+−2.1/+4.2 % over 5–150 Hz with a static stiffness k₀ ≥ 0.5 × the stated one; for the ballast's
+point loss ¾ · 1 = 0.75 it would keep only 0.29 × the stated stiffness under a static load
+and 4 × it at 130 Hz (the ripple −6.3/+6.7 %): no longer the track described by the stated
+stiffness, so such a support is modelled with dashpots (``viscous``)."""
 
 
 def support_of(track) -> RailSupport:
@@ -179,4 +212,5 @@ def support_of(track) -> RailSupport:
         vertical_mass=float(track.rail_mass_vertical_kg), vertical_stiffness=float(track.support_stiffness_vertical_n_per_m),
         vertical_damping=float(track.support_damping_vertical_n_s_per_m),
         lateral_mass=float(track.rail_mass_lateral_kg), lateral_stiffness=float(track.support_stiffness_lateral_n_per_m),
-        lateral_damping=float(track.support_damping_lateral_n_s_per_m))
+        lateral_damping=float(track.support_damping_lateral_n_s_per_m),
+        damping_model=str(track.support_damping_model), loss_factor=float(track.support_loss_factor))

@@ -326,7 +326,8 @@ def build_vehicle_model(params: TramParameters, *, flexibility: str, wheelset: s
     K_reference = dict(K_parts, **K_nominal)
     if arms:
         n_s = n
-        n, M, f, rim_map, K_parts, C_parts, bodies = _append_arms(arms, n, M, f, rim_map, K_parts, C_parts, bodies)
+        n, M, f, rim_map, K_parts, C_parts, bodies = append_maxwell_arms(arms, n, M, f, rim_map, K_parts, C_parts,
+                                                                         bodies)
         K_reference = {g: np.pad(a, ((0, n - n_s), (0, n - n_s))) for g, a in K_reference.items()}
         asm.labels.extend(label for _, label, _, _, _ in arms)
     K = sum(K_parts.values())
@@ -346,9 +347,12 @@ def build_vehicle_model(params: TramParameters, *, flexibility: str, wheelset: s
     )
 
 
-def _append_arms(arms, n, M, f, rim_map, K_parts, C_parts, bodies):
-    """Append one internal coordinate s per Maxwell arm (spring k, relaxation time τ, acting on
-    the elongation u = d·q): its velocity w = ṡ is the arm spring's elongation,
+def append_maxwell_arms(arms, n, M, f, rim_map, K_parts, C_parts, bodies):
+    """Append one internal coordinate s per Maxwell arm to a model of ``n`` coordinates; ``arms``:
+    (element group, label, row d (n,), spring k, relaxation time τ) each, the arm acting on the
+    elongation u = d·q. Returns the padded (n_new, M, f, rim_map, K_parts, C_parts, bodies),
+    the arms' terms added to ``C_parts[group]`` (the rubber here, the elastic track's support in
+    ``track.elastic``). The velocity w = ṡ is the arm spring's elongation,
 
         k ẇ + (k/τ) w − k d·q̇ = 0   (ẇ = u̇ − w/τ: the dashpot creeps at w/τ),
         force on the structure −k dᵀ w,
