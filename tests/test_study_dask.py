@@ -24,11 +24,13 @@ SMOKE = SCENARIOS / "smoke.yaml"
 def test_without_the_extra_dask_is_a_user_error_naming_the_install(tmp_path, monkeypatch):
     monkeypatch.setattr(executor, "DEFAULT_WORK_MODULE", FAKE)
     real = importlib.util.find_spec
-    monkeypatch.setattr(backends.importlib.util, "find_spec", lambda name, *a: None if name == "distributed" else real(name, *a))
+    # both hidden: the message must not depend on whether this environment has the extra
+    monkeypatch.setattr(backends.importlib.util, "find_spec",
+                        lambda name, *a: None if name in ("dask", "distributed") else real(name, *a))
     result = invoke("run", SMOKE, "--out", tmp_path / "s", "--executor", "dask")
     assert result.exit_code == 2
     assert result.output.strip() == ('error: --executor dask needs the optional packages dask and distributed '
-                                     '(distributed not installed); install them with: pip install -e ".[dask]"')
+                                     '(dask, distributed not installed); install them with: pip install -e ".[dask]"')
     assert not (tmp_path / "s").exists()
     result = invoke("run", SMOKE, "--out", tmp_path / "s", "--scheduler", "tcp://127.0.0.1:8786")
     assert result.exit_code == 2 and "--scheduler tcp://127.0.0.1:8786: only used with --executor dask" in result.output
