@@ -489,7 +489,7 @@ def record_step(ws, rec, target):
             s[S_PATCH_MAX] = n_w
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)  # releases the GIL: other threads of the process (the pool's queue feeder) run meanwhile
 def integrate_kernel(q, v, t_start, n_steps, record_from_step, record_revolutions,
                      st, ex, pm, tables, ws, rec):
     """Advance (q, v) in place by ``n_steps`` steps of ``pm.par[P_DT]`` from time ``t_start``

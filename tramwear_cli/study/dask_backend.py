@@ -27,9 +27,10 @@ CONNECT_TIMEOUT_S = 20
 WORKER_SATURATION = 1.0
 """Tasks the local cluster's scheduler sends to a worker per thread. Dask's default (1.1,
 rounded up: two per single-threaded worker) queued a second unit on a busy worker while the
-other idled: work stealing could not take it back, since the unit's numba kernel holds the
+other idled: work stealing could not take it back, since the unit's numba kernel held the
 GIL and the busy worker's event loop did not answer until the unit ended (seen: 3-4 s idle
-per stolen unit)."""
+per stolen unit). The integrator now releases the GIL; one task per thread still leaves
+nothing to steal back."""
 
 try:
     from distributed import WorkerPlugin as _PluginBase

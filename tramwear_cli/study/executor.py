@@ -2,7 +2,8 @@
 
 A work unit is (case, excited wheel, order). Per case the settled curving state is computed
 once (``settle_case``, in parallel across cases); then the case's no-OOR baseline (one task,
-queued first) and its units' OOR runs (``unit_runs``) run in parallel from it, and the
+queued first, or run in this process for the case it settled itself while local workers
+started) and its units' OOR runs (``unit_runs``) run in parallel from it, and the
 settled state with its baseline is cached in the store. The tasks (``study.tasks``) return
 their results and this process, which owns the store, makes the units' rows (runs minus
 baseline) and writes them: each unit is one Parquet file written atomically, so resume is
@@ -177,6 +178,7 @@ class _Settled:
     complete: dict[str, Any] = field(default_factory=dict)
     failures: dict[str, str] = field(default_factory=dict)
     wall_s: dict[str, float] = field(default_factory=dict)
+    here: set[str] = field(default_factory=set)  # settled in this process
 
 
 @dataclass(frozen=True)
@@ -220,6 +222,8 @@ def _settle(backend: Backend, work, work_module: str, store: ResultStore, cases:
             continue
         out.states[cid] = state
         out.wall_s[cid] = wall
+        if cid in here:
+            out.here.add(cid)
         progress.advance(f"case {cid}", "ok")
     return out
 
@@ -243,8 +247,15 @@ def _run_units(backend: Backend, work, work_module: str, store: ResultStore, cas
             return
         _record(store, key, table, wall, progress, summary)
 
+    # The baseline of a case settled in this process runs here too, while the workers take
+    # the case's first units: this process would otherwise only wait, and with one task
+    # fewer in the queue the workers' last units end closer together.
     jobs = [(tasks.baseline_task, (work_module, cases[cid], settled.states[cid]), f"baseline {cid}", _Baseline(cid))
-            for cid in settled.wall_s]
+            for cid in settled.wall_s if cid not in settled.here]
+
+    def baselines_here() -> Iterator[tuple[Any, Future]]:
+        for cid in settled.here:
+            yield _Baseline(cid), call_here(tasks.baseline_task, work_module, cases[cid], settled.states[cid])
     for key in pending:
         if key.case_id in settled.failures:
             finish(key, None, 0.0)
@@ -252,14 +263,15 @@ def _run_units(backend: Backend, work, work_module: str, store: ResultStore, cas
             jobs.append((tasks.unit_task, (work_module, cases[key.case_id], settled.states[key.case_id], tuple(key)),
                          _label(key), key))
     try:
-        _collect(backend, work, work_module, store, cases, jobs, settled, waiting, finish)
+        _collect(backend, work, work_module, store, cases, jobs, settled, waiting, finish, baselines_here)
     finally:
         summary.settle_wall_times_s.extend(settled.wall_s.values())
 
 
 def _collect(backend: Backend, work, work_module: str, store: ResultStore, cases: dict, jobs: list,
-             settled: _Settled, waiting: dict, finish: Callable) -> None:
-    for tag, future in _complete(backend, jobs):
+             settled: _Settled, waiting: dict, finish: Callable,
+             first: Callable[[], Iterator[tuple[Any, Any]]] | None = None) -> None:
+    for tag, future in _complete(backend, jobs, first=first):
         try:
             result, wall = future.result()
         except BrokenProcessPool:
