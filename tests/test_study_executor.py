@@ -132,3 +132,18 @@ def test_manifest_records_provenance(tmp_path):
     cases = store.read_cases()
     assert list(cases["case_id"]) == [c.case_id for c in s.cases()]
     assert (store.root / "scenario.yaml").is_file()
+
+
+def test_with_local_workers_the_first_case_is_settled_and_its_baseline_run_here(tmp_path, log_dir):
+    """Issue 14 point 15: `tramwear run` settles the first case while the workers start and
+    then runs that case's baseline itself while the workers take its first units (it would
+    otherwise only wait); the other case is settled and its baseline run by a worker."""
+    s = small_scenario(orders="1-3", sweep={"vehicle.flexibility": ["B", "D"]})
+    summary = run_study(s, ResultStore(tmp_path / "s"), jobs=2, work_module=FAKE)
+    assert summary.counts["ok"] == 12
+    here = str(os.getpid())
+    by_kind = {kind: [p.name.split("-")[1] for p in log_dir.iterdir() if p.name.startswith(kind + "-")]
+               for kind in ("settle", "baseline", "unit")}
+    assert sorted(pid == here for pid in by_kind["settle"]) == [False, True]
+    assert sorted(pid == here for pid in by_kind["baseline"]) == [False, True]
+    assert by_kind["unit"] and here not in by_kind["unit"]

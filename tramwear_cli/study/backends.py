@@ -53,6 +53,9 @@ class Backend:
     window = 1
     settles_in_parent = False
     """Whether this process settles the first case itself while the workers start."""
+    baseline_in_parent = False
+    """Whether it then runs that case's baseline too (the workers must not run dry meanwhile:
+    tasks queued ahead of them, ``window`` > workers)."""
 
     def submit(self, fn: Callable, *args, label: str = "") -> Future: ...
 
@@ -95,6 +98,7 @@ class LocalPool(Backend):
     instead of waiting (issue 14: the wait was 3 % of a 12-unit run on two workers)."""
 
     settles_in_parent = True
+    baseline_in_parent = True
 
     def __init__(self, jobs: int, work_module: str, warm_case: dict | None):
         self.window = 2 * jobs

@@ -2,8 +2,8 @@
 
 A work unit is (case, excited wheel, order). Per case the settled curving state is computed
 once (``settle_case``, in parallel across cases); then the case's no-OOR baseline (one task,
-queued first, or run in this process for the case it settled itself while local workers
-started) and its units' OOR runs (``unit_runs``) run in parallel from it, and the
+queued first, or run in this process for the case it settled itself while the local
+workers started) and its units' OOR runs (``unit_runs``) run in parallel from it, and the
 settled state with its baseline is cached in the store. The tasks (``study.tasks``) return
 their results and this process, which owns the store, makes the units' rows (runs minus
 baseline) and writes them: each unit is one Parquet file written atomically, so resume is
@@ -178,7 +178,7 @@ class _Settled:
     complete: dict[str, Any] = field(default_factory=dict)
     failures: dict[str, str] = field(default_factory=dict)
     wall_s: dict[str, float] = field(default_factory=dict)
-    here: set[str] = field(default_factory=set)  # settled in this process
+    here: set[str] = field(default_factory=set)  # settled in this process, baseline to run here
 
 
 @dataclass(frozen=True)
@@ -222,7 +222,7 @@ def _settle(backend: Backend, work, work_module: str, store: ResultStore, cases:
             continue
         out.states[cid] = state
         out.wall_s[cid] = wall
-        if cid in here:
+        if cid in here and backend.baseline_in_parent:
             out.here.add(cid)
         progress.advance(f"case {cid}", "ok")
     return out
