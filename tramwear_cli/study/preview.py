@@ -20,12 +20,12 @@ from tramwear_cli.scenario import Scenario
 from tramwear_cli.study.executor import pending_units, plan_units
 from tramwear_cli.study.store import ResultStore, UnitKey
 
-DEFAULT_UNIT_S = 5.6
+DEFAULT_UNIT_S = 4.2
 """Wall time of one work unit without measurements: an r60 unit (≈ 1 s simulated, default
 solver: 24×12 FASTSIM grid) on one core of the 2-core development machine, idle (README,
 "Run time")."""
 
-DEFAULT_SETTLE_S = 8.4
+DEFAULT_SETTLE_S = 6.7
 """Wall time of settling one case without measurements, on the same machine: relaxation,
 Newton's method with a central-difference Jacobian, the stability check, settling and the
 no-OOR baseline run (README, "Run time")."""
