@@ -256,6 +256,7 @@ def _run_units(backend: Backend, work, work_module: str, store: ResultStore, cas
     def baselines_here() -> Iterator[tuple[Any, Future]]:
         for cid in settled.here:
             yield _Baseline(cid), call_here(tasks.baseline_task, work_module, cases[cid], settled.states[cid])
+
     for key in pending:
         if key.case_id in settled.failures:
             finish(key, None, 0.0)
