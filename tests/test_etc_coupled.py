@@ -158,6 +158,12 @@ def test_coupled_table_from_unit_rows():
 
 
 @pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason=(
+    "the solid axle at R = 60 m has no steady curving state (Newton does not converge; the relaxed "
+    "state's car body still yaws at 6 mrad/s, docs/findings.md 'IRW versus solid axle'): the outer "
+    "wheel's E from that state is not reproducible between runs (order 12: 7.6e-3 direct vs 1.0e-2 "
+    "predicted; order 24: 1.19e-2 vs 6.8e-3; the inner wheel agrees). Superposition itself is checked "
+    "on the IRW r60 case in test_simulation_linearity.py"))
 def test_superposition_against_a_simultaneous_run_of_the_real_simulation():
     """The combination rests on superposition (docs/design.md §2: linear in the small OOR). Check it
     on the real simulation of a solid axle (R = 60 m, case D, short solver settings, ~20 s):
