@@ -158,17 +158,12 @@ def test_coupled_table_from_unit_rows():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=(
-    "the solid axle at R = 60 m has no steady curving state (Newton does not converge; the relaxed "
-    "state's car body still yaws at 6 mrad/s, docs/findings.md 'IRW versus solid axle'): the outer "
-    "wheel's E from that state is not reproducible between runs (order 12: 7.6e-3 direct vs 1.0e-2 "
-    "predicted; order 24: 1.19e-2 vs 6.8e-3; the inner wheel agrees). Superposition itself is checked "
-    "on the IRW r60 case in test_simulation_linearity.py"))
 def test_superposition_against_a_simultaneous_run_of_the_real_simulation():
     """The combination rests on superposition (docs/design.md §2: linear in the small OOR). Check it
-    on the real simulation of a solid axle (R = 60 m, case D, short solver settings, ~20 s):
+    on the real simulation of a solid axle (R = 60 m, case D, short solver settings, ~40 s):
     OOR A0 cos(θβ) on both front wheels at once gives the E that the transfer measured with
-    one excited wheel at a time predicts for ψ = 0."""
+    one excited wheel at a time predicts for ψ = 0 (measured: within 0.04 % of max |E|; the
+    direct run must use the units' transient, else it is off by 3.4 %)."""
     from tramwear_cli.etc import fourier_coefficient, harmonic_deviation
     from tramwear_cli.scenario import scenario_from_dict
     from tramwear_cli.simulation import work_unit
@@ -183,10 +178,11 @@ def test_superposition_against_a_simultaneous_run_of_the_real_simulation():
     rows = pd.concat([work_unit.run_unit(case, settled, w, [12, 24]) for w in ("front_outer", "front_inner")])
     rows["case_id"] = case["case_id"]
     inputs = work_unit.kernel_inputs(case)
-    n_transient = int(round(inputs.transient_s / inputs.dt))
     n_record = recording_steps(inputs, inputs.revolutions)
     for order in (12, 24):
         H = transfer_matrix(rows, order, ("front_outer", "front_inner"))
+        # the units' transient (longer near lightly damped modes; one spin rate on a solid axle)
+        n_transient = int(round(work_unit.transient_for(inputs, settled, 0, float(order)) / inputs.dt))
         both = run(inputs, settled.q, settled.v, n_transient + n_record, oor_amp=np.array([A0, A0, 0.0, 0.0]),
                    oor_order=np.array([order, order, 0.0, 0.0]), ramp_s=0.5 * inputs.transient_s,
                    record_from_step=n_transient, revolutions=inputs.revolutions)
@@ -196,6 +192,6 @@ def test_superposition_against_a_simultaneous_run_of_the_real_simulation():
         direct = [-(fourier_coefficient(wear[i], order, bin_average=True) / a_hat).real for i in range(2)]
         predicted = tendency_with_phase(H, 0.0)
         scale = np.max(np.abs(predicted))
-        np.testing.assert_allclose(direct, predicted, atol=0.02 * scale)
+        np.testing.assert_allclose(direct, predicted, atol=0.005 * scale)
         # and the coupling matters here: the own term alone is measurably different
         assert abs(-H[0, 0].real - direct[0]) > 1e-3 * scale

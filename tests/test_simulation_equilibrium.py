@@ -5,7 +5,7 @@ import pytest
 
 from tramwear_cli.scenario import load_scenario
 from tramwear_cli.simulation.inspect import angles_of_attack_mrad, force_balance, patch_table, wheel_forces
-from tramwear_cli.simulation.work_unit import kernel_inputs, settle_case
+from tramwear_cli.simulation.work_unit import kernel_inputs, settle_case, steady_curving_state
 
 FAST = ["solver.time_step_s=3e-5", "solver.settle_s=1.0", "solver.revolutions=1", "solver.transient_s=0.05"]
 
@@ -47,3 +47,20 @@ def test_steady_curving_r60_balances_the_centrifugal_force():
     attack = angles_of_attack_mrad(inputs, settled)
     # Leading bridge turned outwards of the tangent (flange-leading), a few tens of mrad at most.
     assert -40.0 < attack["front_bridge"] < -5.0
+
+
+@pytest.mark.slow
+def test_solid_axle_reaches_a_steady_curving_state():
+    """The solid axle at R = 60 m: saturated longitudinal creep restrains the wheelsets' yaw only
+    weakly, and the car body yaws towards its state with a time constant of about 1 s under the
+    relaxation's damping. The settled state must still be steady (the car body at rest to
+    1e-6 rad/s) and balance the centrifugal force."""
+    case = _case("vehicle.wheelset=solid")
+    inputs = kernel_inputs(case)
+    q, v, steady = steady_curving_state(inputs)
+    assert steady
+    settled = settle_case(case, baseline=False)
+    yaw = inputs.model.dof_labels.index("carbody.yaw")
+    assert abs(settled.v[yaw]) < 1e-6
+    balance = force_balance(inputs, settled)
+    assert balance["lateral_contact_force_n"] == pytest.approx(balance["centrifugal_force_n"], rel=0.01)

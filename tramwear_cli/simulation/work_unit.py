@@ -53,6 +53,18 @@ RELAXATION_S = 0.3
 dynamics from it (a check that the state is steady, and decay of what Newton left)."""
 
 NEWTON_ATTEMPTS = 16
+"""Newton attempts with ``RELAXATION_S / 3`` of further relaxation between them: its basin is
+limited by contact patches that appear or vanish nearby."""
+
+SLOW_RELAXATION_S = 10.0
+SLOW_RELAXATION_CHUNK_S = 0.6
+"""If those fail, relaxation goes on in chunks of ``SLOW_RELAXATION_CHUNK_S`` up to
+``SLOW_RELAXATION_S`` more, with a Newton attempt after each. A slow mode can still be far
+from rest: on the solid axle at R = 60 m (saturated longitudinal creep restrains the
+wheelsets' yaw only weakly) the bogie and car-body yaw creep towards the state with a time
+constant of ≈ 1 s under the added damping, the car body 15 mrad from the static estimate,
+and Newton's method converges only after ≈ 6 s."""
+
 STEADY_RESIDUAL_TOL = 1.0e-3
 """Largest acceleration (m/s², rad/s²) of a Newton result accepted as the steady state."""
 
@@ -196,20 +208,16 @@ def steady_curving_state(inputs: KernelInputs) -> tuple[np.ndarray, np.ndarray, 
     n_relax = max(1, int(round(RELAXATION_S / inputs.dt)))
     state = run(inputs, q0, np.zeros_like(q0), n_relax, extra_damping=damping)
     _check(state, "settling (dynamic relaxation)")
-    q, v = state.q, state.v
-    steady = False
-    for _ in range(NEWTON_ATTEMPTS):
+    n_slow = max(1, int(round(SLOW_RELAXATION_CHUNK_S / inputs.dt)))
+    chunks = [n_relax // 3 + 1] * NEWTON_ATTEMPTS + [n_slow] * int(SLOW_RELAXATION_S / SLOW_RELAXATION_CHUNK_S)
+    for n_more in chunks:
         q_try, v_try, newton_residual = steady_state(inputs, state.q, state.v)
         if newton_residual < STEADY_RESIDUAL_TOL:
-            q, v = q_try, v_try
-            steady = True
-            break
-        # Newton's basin is limited by contact patches that appear or vanish nearby: relax
-        # a little further and try again; without success keep the relaxed state.
-        state = run(inputs, state.q, state.v, n_relax // 3 + 1, extra_damping=damping)
+            return q_try, v_try, True
+        # Relax further and try again; without success keep the relaxed state.
+        state = run(inputs, state.q, state.v, n_more, extra_damping=damping)
         _check(state, "settling (dynamic relaxation)")
-        q, v = state.q, state.v
-    return q, v, steady
+    return state.q, state.v, False
 
 
 def _check_stability(inputs: KernelInputs, q: np.ndarray, v: np.ndarray, steady: bool,
