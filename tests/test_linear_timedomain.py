@@ -38,10 +38,6 @@ def _curve(lin, wheel, inputs=None):
     return np.array([harmonic_response(lin, wheel, float(o), inputs).tendency(wheel) for o in ORDERS])
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "known, not yet fixed: at the default steps halving them changes E by 0.73 % (outer, order 17) and "
-    "2.4 % (inner, order 27) of max|E|, and quartering by more; doubling and quadrupling agree within "
-    "0.26 %: the default steps lie in the noise of the contact discretisation (docs/linear.md, \"Central-difference steps\")"))
 @pytest.mark.parametrize("wheel", [0, 1])
 def test_step_halving(r60, monkeypatch, wheel):
     case, settled, inputs, lin = r60

@@ -36,17 +36,21 @@ from tramwear_cli.linear.evaluate import evaluate
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.setup import KernelInputs
 
-POSITION_STEP_M = 2.0e-7
-VELOCITY_STEP_MPS = 2.0e-6
-RADIUS_STEP_M = 2.0e-8
-"""Central-difference steps (m of contact-point motion, ``position_steps``; m/s; m). The
-position step lies between the contact search's resolution of the contact point (about 1e-4
-of its 0.25 mm sample, ≈ 2.5e-8 m: below it the inner wheel's E moved by 2 % of its max |E|)
-and the ≈ 1 µm on which the front outer wheel's root patch curves (its peak pressure sits
-at the start of the KTH map's pressure ramp, 0.75 H); with the outputs taken along the motion
-(``linear.trajectory``) halving all three steps changes E of both front wheels at R = 60 m
-by < 0.4 % of max |E| (halved once more, 0.85 %: the search's resolution). The velocity and
-radius steps enter smooth functions (creep forces, Hertz, the contact damping)."""
+POSITION_STEP_M = 8.0e-7
+VELOCITY_STEP_MPS = 8.0e-6
+RADIUS_STEP_M = 8.0e-8
+"""Central-difference steps (m of contact-point motion, ``position_steps``; m/s; m), chosen in
+the middle of the plateau on which E does not depend on them. Measured at R = 60 m with all
+three steps scaled together by 1, 1.5, 2, 2.5, 3, 4, 6, 8 and 16 (the factors of 2e-7 m,
+2e-6 m/s, 2e-8 m): from 2 to 6 the front outer wheel's E agrees within 0.6 % of max |E| and
+the inner wheel's within 0.25 % (one outlier of 0.6 % at 3). Below, the contact search's
+resolution of the contact point (about 1e-4 of its 0.25 mm sample, ≈ 2.5e-8 m) adds noise:
+at 1 the inner wheel's E is 1.6 % off. Above, the ≈ 1 µm on which the outer wheel's root
+patch curves (its peak pressure sits at the start of the KTH map's pressure ramp, 0.75 H)
+adds truncation error: at 8 the outer wheel's E is 1.4 % off. With the outputs taken along
+the motion (``linear.trajectory``) halving the steps changes E by 0.26 % (outer) and 0.16 %
+(inner) of max |E|. The velocity and radius steps enter smooth functions (creep forces,
+Hertz, the contact damping)."""
 
 PATCH_OUTPUTS = ("normal_force_n", "creepage_x", "creepage_y", "spin_1pm", "wear_depth_m",
                  "wear_angle_rad", "contact_angle_rad", "rolling_radius_m", "wear_position_m")
