@@ -48,6 +48,20 @@ def test_step_halving(r60, monkeypatch, wheel):
     assert np.abs(e - e_half).max() < 5e-3 * np.abs(e).max()
 
 
+def test_a_patch_near_lift_off_gets_a_smaller_step():
+    """Friction IV: the rear inner wheel's root patch carries 36 N (≈ 0.7 µm of penetration) and
+    vanishes under the default 8e-7 m step; the coordinates that would remove it are stepped by
+    less, so the case linearises with all six patches."""
+    case = load_scenario("scenarios/r60.yaml", ["contact.friction=IV"]).cases()[0].to_dict()
+    settled = settle_case(case, baseline=False)
+    inputs = kernel_inputs(case)
+    lin = J.linearise_state(inputs, settled.q, settled.v)
+    rear_inner = lin.patches_of(3)
+    assert len(rear_inner) == 2
+    normal = lin.y0[[lin.out_index(p, "normal_force_n") for p in rear_inner]]
+    assert normal.min() < 100.0
+
+
 def test_outputs_along_the_motion_equal_the_jacobians_where_smooth(r60):
     """The inner wheel runs on its tread alone: its outputs are smooth, and the kernel's
     first harmonic along the motion is the Jacobians' C Q + d (within 1 % of max |E|). (On

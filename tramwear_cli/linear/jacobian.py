@@ -52,6 +52,15 @@ the motion (``linear.trajectory``) halving the steps changes E by 0.26 % (outer)
 (inner) of max |E|. The velocity and radius steps enter smooth functions (creep forces,
 Hertz, the contact damping)."""
 
+STEP_HALVINGS = 3
+"""How often a central-difference step is halved when a contact patch vanishes (or one
+appears) under it. A patch near lift-off has a penetration of the order of the step: on
+friction IV at R = 60 m the rear inner wheel's root patch carries 36 N (its neighbour tread
+patch 43 kN) and vanishes under the radius step on that wheel and under 8e-7 m of contact
+motion. Only the derivatives concerned get the smaller step, at most an eighth (1e-7 m of
+contact motion, below the plateau of ``POSITION_STEP_M``, where the noise is ≈ 1–2 % of
+max |E|)."""
+
 PATCH_OUTPUTS = ("normal_force_n", "creepage_x", "creepage_y", "spin_1pm", "wear_depth_m",
                  "wear_angle_rad", "contact_angle_rad", "rolling_radius_m", "wear_position_m")
 """Outputs per patch; ``wear_angle_rad`` = x_wear / r, the material-angle offset at which the
@@ -172,17 +181,10 @@ def linearise_state(inputs: KernelInputs, q0: np.ndarray, v0: np.ndarray, *,
     C_q, C_v = np.empty((m, n)), np.empty((m, n))
     steps = position_steps(inputs)
     for j in range(n):
-        e = np.zeros(n)
-        e[j] = steps[j]
-        ap, yp = call(q0 + e, v0)
-        am, ym = call(q0 - e, v0)
-        A_q[:, j] = (ap - am) / (2 * steps[j])
-        C_q[:, j] = (yp - ym) / (2 * steps[j])
-        e[j] = VELOCITY_STEP_MPS
-        ap, yp = call(q0, v0 + e)
-        am, ym = call(q0, v0 - e)
-        A_v[:, j] = (ap - am) / (2 * VELOCITY_STEP_MPS)
-        C_v[:, j] = (yp - ym) / (2 * VELOCITY_STEP_MPS)
+        unit = np.zeros(n)
+        unit[j] = 1.0
+        A_q[:, j], C_q[:, j] = _central_difference(lambda h: call(q0 + h * unit, v0), steps[j])
+        A_v[:, j], C_v[:, j] = _central_difference(lambda h: call(q0, v0 + h * unit), VELOCITY_STEP_MPS)
 
     patch_wheel = np.array([w for w, _ in layout], dtype=int)
     patch_phase = np.array([patches0[w, k, L.K_X_LEAD] / patches0[w, k, L.K_RADIUS] for w, k in layout])
@@ -201,12 +203,10 @@ def linearise_state(inputs: KernelInputs, q0: np.ndarray, v0: np.ndarray, *,
             betas = np.zeros(4)
             orders[w] = order
             betas[w] = beta
-            amp[w] = RADIUS_STEP_M
-            ap, yp = call(q0, v0, amp, orders, betas)
-            amp[w] = -RADIUS_STEP_M
-            am, ym = call(q0, v0, amp, orders, betas)
-            rows_a.append((ap - am) / (2 * RADIUS_STEP_M))
-            rows_y.append((yp - ym) / (2 * RADIUS_STEP_M))
+            amp[w] = 1.0
+            da, dy = _central_difference(lambda h: call(q0, v0, h * amp, orders, betas), RADIUS_STEP_M)
+            rows_a.append(da)
+            rows_y.append(dy)
             angle = order * (beta + patch_phase[k])
             # per unit amplitude: the deviation cos(angle) and its rate -θ Ω sin(angle), the
             # latter as the unknown Ω·(per unit rate) so that both columns are O(1)
@@ -219,6 +219,21 @@ def linearise_state(inputs: KernelInputs, q0: np.ndarray, v0: np.ndarray, *,
     return Linearisation(q0=q0, v0=v0, A_q=A_q, A_v=A_v, C_q=C_q, C_v=C_v, J=J, G=G, J_rate=J_rate,
                          G_rate=G_rate, y0=y0, patch_wheel=patch_wheel, patch_phase=patch_phase,
                          rolling_rate=rolling_rate, dof_labels=tuple(inputs.model.dof_labels))
+
+
+def _central_difference(evaluate_at, step: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(f(+h) - f(-h)) / 2h`` of both parts of ``evaluate_at(h) = (accelerations, outputs)``
+    at h = ``step``, halved up to ``STEP_HALVINGS`` times while a contact patch close to
+    lift-off vanishes (or one appears) under it."""
+    for halvings in range(STEP_HALVINGS + 1):
+        h = step * 0.5 ** halvings
+        try:
+            (ap, yp), (am, ym) = evaluate_at(h), evaluate_at(-h)
+        except PatchMismatch:
+            if halvings == STEP_HALVINGS:
+                raise
+            continue
+        return (ap - am) / (2 * h), (yp - ym) / (2 * h)
 
 
 def _separating_samples(phases: np.ndarray) -> list[tuple[float, float]]:
