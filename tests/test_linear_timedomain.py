@@ -93,8 +93,9 @@ def test_small_perturbation_follows_the_linear_system(r60):
 @pytest.mark.parametrize("wheel, order", [(1, 10), (1, 44), (0, 28), (0, 42)])
 def test_linear_tendency_equals_time_domain(r60, wheel, order):
     """At 0.25 µm: the ETC is the small-OOR limit, and at the scenario's 1 µm the outer wheel's
-    root patch is not small-signal at the high orders (order 42: 2.444e-2 at 1 µm, 2.352e-2 at
-    2 µm, 2.536e-2 for A0 → 0; docs/findings.md)."""
+    root patch is not small-signal at the high orders (order 42: 2.543e-2 at 0.25 µm, 2.444e-2
+    at 1 µm, 2.352e-2 at 2 µm; linear 2.502e-2, 1.2 % of max |E| from the 0.25 µm value: the
+    root patch's kink, docs/linear.md)."""
     case, settled, inputs, lin = r60
     amp = np.zeros(4)
     amp[wheel] = 0.25e-6
