@@ -39,18 +39,17 @@ from tramwear_cli.simulation.setup import KernelInputs
 POSITION_STEP_M = 8.0e-7
 VELOCITY_STEP_MPS = 8.0e-6
 RADIUS_STEP_M = 8.0e-8
-"""Central-difference steps (m of contact-point motion, ``position_steps``; m/s; m), chosen in
-the middle of the plateau on which E does not depend on them. Measured at R = 60 m with all
-three steps scaled together by 1, 1.5, 2, 2.5, 3, 4, 6, 8 and 16 (the factors of 2e-7 m,
-2e-6 m/s, 2e-8 m): from 2 to 6 the front outer wheel's E agrees within 0.6 % of max |E| and
-the inner wheel's within 0.25 % (one outlier of 0.6 % at 3). Below, the contact search's
-resolution of the contact point (about 1e-4 of its 0.25 mm sample, ≈ 2.5e-8 m) adds noise:
-at 1 the inner wheel's E is 1.6 % off. Above, the ≈ 1 µm on which the outer wheel's root
-patch curves (its peak pressure sits at the start of the KTH map's pressure ramp, 0.75 H)
-adds truncation error: at 8 the outer wheel's E is 1.4 % off. With the outputs taken along
-the motion (``linear.trajectory``) halving the steps changes E by 0.26 % (outer) and 0.16 %
-(inner) of max |E|. The velocity and radius steps enter smooth functions (creep forces,
-Hertz, the contact damping)."""
+"""Central-difference steps (m of contact-point motion, ``position_steps``; m/s; m). Measured
+at R = 60 m with all three scaled together by 1, 1.5, 2, 2.5, 3, 4, 6, 8 and 16 (the factors
+of 2e-7 m, 2e-6 m/s, 2e-8 m; docs/linear.md, "Central-difference steps"). The inner wheel
+(tread only, smooth) agrees within 0.25 % of max |E| from 1.5 to 16 except at 3 (0.6 %); at 1
+the contact search's resolution of the contact point (about 1e-4 of its 0.25 mm sample,
+≈ 2.5e-8 m) puts 1.6 % of noise on its trough. The outer wheel's root patch has a kink (its
+peak pressure sits at the start of the KTH map's pressure ramp, 0.75 H), so its E at orders
+40–45 falls at first order in the step, as the time domain's does in the OOR amplitude; it is
+flat from 2 to 6 (within 0.6 %). The factor 4 is in that stretch and clear of the noise:
+halving it changes E by 0.26 % (outer) and 0.16 % (inner) of max |E|. The velocity and radius
+steps enter smooth functions (creep forces, Hertz, the contact damping)."""
 
 STEP_HALVINGS = 3
 """How often a central-difference step is halved when a contact patch vanishes (or one
