@@ -51,10 +51,10 @@ def test_steady_curving_r60_balances_the_centrifugal_force():
 
 @pytest.mark.slow
 def test_solid_axle_reaches_a_steady_curving_state():
-    """The solid axle at R = 60 m: saturated longitudinal creep restrains the wheelsets' yaw only
-    weakly, and the car body yaws towards its state with a time constant of about 1 s under the
-    relaxation's damping. The settled state must still be steady (the car body at rest to
-    1e-6 rad/s) and balance the centrifugal force."""
+    """The solid axle at R = 60 m: the car body yaws towards its state with a time constant of
+    about 1 s under the relaxation's damping, so Newton's method converges only after ≈ 6 s
+    of relaxation (it used to give up after 1.9 s). The settled state must be steady (the car
+    body at rest to 1e-6 rad/s) and balance the centrifugal force."""
     case = _case("vehicle.wheelset=solid")
     inputs = kernel_inputs(case)
     q, v, steady = steady_curving_state(inputs)

@@ -60,10 +60,10 @@ SLOW_RELAXATION_S = 10.0
 SLOW_RELAXATION_CHUNK_S = 0.6
 """If those fail, relaxation goes on in chunks of ``SLOW_RELAXATION_CHUNK_S`` up to
 ``SLOW_RELAXATION_S`` more, with a Newton attempt after each. A slow mode can still be far
-from rest: on the solid axle at R = 60 m (saturated longitudinal creep restrains the
-wheelsets' yaw only weakly) the bogie and car-body yaw creep towards the state with a time
-constant of ≈ 1 s under the added damping, the car body 15 mrad from the static estimate,
-and Newton's method converges only after ≈ 6 s."""
+from rest: on the solid axle at R = 60 m (presumably because saturated longitudinal creep
+restrains the wheelsets' yaw only weakly) the bogie and car-body yaw creep towards the
+state with a time constant of ≈ 1 s under the added damping, the car body 15 mrad from the
+static estimate, and Newton's method converges only after ≈ 6 s."""
 
 STEADY_RESIDUAL_TOL = 1.0e-3
 """Largest acceleration (m/s², rad/s²) of a Newton result accepted as the steady state."""
