@@ -56,10 +56,10 @@ NEWTON_ATTEMPTS = 16
 """Newton attempts with ``RELAXATION_S / 3`` of further relaxation between them: its basin is
 limited by contact patches that appear or vanish nearby."""
 
-SLOW_RELAXATION_S = 10.0
+SLOW_RELAXATION_CHUNKS = 16
 SLOW_RELAXATION_CHUNK_S = 0.6
-"""If those fail, relaxation goes on in chunks of ``SLOW_RELAXATION_CHUNK_S`` up to
-``SLOW_RELAXATION_S`` more, with a Newton attempt after each. A slow mode can still be far
+"""If those fail, relaxation goes on in ``SLOW_RELAXATION_CHUNKS`` chunks of
+``SLOW_RELAXATION_CHUNK_S`` (9.6 s more), with a Newton attempt after each. A slow mode can still be far
 from rest: on the solid axle at R = 60 m (presumably because saturated longitudinal creep
 restrains the wheelsets' yaw only weakly) the bogie and car-body yaw creep towards the
 state with a time constant of ≈ 1 s under the added damping, the car body 15 mrad from the
@@ -209,7 +209,7 @@ def steady_curving_state(inputs: KernelInputs) -> tuple[np.ndarray, np.ndarray, 
     state = run(inputs, q0, np.zeros_like(q0), n_relax, extra_damping=damping)
     _check(state, "settling (dynamic relaxation)")
     n_slow = max(1, int(round(SLOW_RELAXATION_CHUNK_S / inputs.dt)))
-    chunks = [n_relax // 3 + 1] * NEWTON_ATTEMPTS + [n_slow] * int(SLOW_RELAXATION_S / SLOW_RELAXATION_CHUNK_S)
+    chunks = [n_relax // 3 + 1] * NEWTON_ATTEMPTS + [n_slow] * SLOW_RELAXATION_CHUNKS
     for n_more in chunks:
         q_try, v_try, newton_residual = steady_state(inputs, state.q, state.v)
         if newton_residual < STEADY_RESIDUAL_TOL:
