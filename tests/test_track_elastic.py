@@ -167,5 +167,8 @@ def test_rigid_track_keeps_its_case_id():
     viscous = load_scenario("scenarios/r60.yaml", ["track.support=elastic", "track.support_damping_model=viscous"])
     assert len({plain, elastic, heavier.cases()[0].case_id, viscous.cases()[0].case_id}) == 4
     # The dashpot support is the elastic track of before track.support_damping_model existed
-    # (same bits): it keeps that id, the one the code gave r60 on the elastic track at 6fdc0be.
-    assert viscous.cases()[0].case_id == "95a87a0651ee"
+    # (same bits): it keeps that id, the one the code gave r60 on the elastic track at 6fdc0be,
+    # with the wear evaluated every step as then (solver.wear_sample_mm: 0, same bits too).
+    old_bits = load_scenario("scenarios/r60.yaml", ["track.support=elastic", "track.support_damping_model=viscous",
+                                                     "solver.wear_sample_mm=0"])
+    assert old_bits.cases()[0].case_id == "95a87a0651ee"

@@ -64,8 +64,9 @@ def test_bad_files_name_file_and_line(tmp_path, body, message):
     assert str(info.value).startswith(str(path)) and message in str(info.value)
 
 
-def scenario(tmp_path, contact):
-    return scenario_from_dict({"name": "m", "base": {"contact": contact}}, source="m.yaml", base_dir=tmp_path)
+def scenario(tmp_path, contact, every_step=False):
+    base = {"contact": contact} | ({"solver": {"wear_sample_mm": 0}} if every_step else {})
+    return scenario_from_dict({"name": "m", "base": base}, source="m.yaml", base_dir=tmp_path)
 
 
 def test_scenario_key_resolves_the_file_relative_to_the_scenario(tmp_path):
@@ -84,10 +85,12 @@ def test_scenario_key_resolves_the_file_relative_to_the_scenario(tmp_path):
 def test_default_wear_map_keys_keep_the_case_id(tmp_path):
     # stores written before the wear-map keys existed keep their case ids; the id is that of
     # the r60 baseline with the 24x12 default FASTSIM grid (12x6 gave 60674b1d0ffd: results of
-    # another grid are another case and are not resumed into this one)
+    # another grid are another case and are not resumed into this one) and the wear evaluated
+    # every step (solver.wear_sample_mm: 0, as then; the 1 mm default is another case)
     explicit = scenario(tmp_path, {"wear_map": "jendel", "wear_map_velocity_ramp_mps": 0.1,
-                                   "wear_map_pressure_ramp": 0.1}).cases()[0]
-    assert explicit.case_id == scenario(tmp_path, {}).cases()[0].case_id == "3ceae360ac4f"
+                                   "wear_map_pressure_ramp": 0.1}, every_step=True).cases()[0]
+    assert explicit.case_id == scenario(tmp_path, {}, every_step=True).cases()[0].case_id == "3ceae360ac4f"
+    assert scenario(tmp_path, {}).cases()[0].case_id != "3ceae360ac4f"
 
 
 def test_scenario_errors_name_the_key_and_the_file_line(tmp_path):

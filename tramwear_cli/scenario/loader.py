@@ -39,7 +39,10 @@ _BUILTIN_WEAR_MAPS = ("jendel",)
 # Keys added after stores existed: left out of the case id while at their default, so that
 # the ids (and stores) of earlier scenarios stay valid.
 _ID_DEFAULTS = {"contact.wear_map": "jendel", "contact.wear_map_velocity_ramp_mps": 0.1,
-                "contact.wear_map_pressure_ramp": 0.1}
+                "contact.wear_map_pressure_ramp": 0.1, "solver.force_grid": None, "solver.wear_sample_mm": 0.0}
+"""Keys left out of the case id at these values: the values that give the results of before
+the key existed, bit for bit, so those ids (and the stores made with them) stay. A new
+default that changes the results (``solver.wear_sample_mm`` 1 mm) enters the id."""
 _RAIL_SUPPORT_LEAVES = ("support",) + tuple(
     leaf for leaf in SECTIONS["track"].model_fields if leaf.startswith(("rail_", "support_")))
 """Keys of the elastic track (``track.support`` and its values): on a rigid track they act on

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal, Mapping, Optional
 
-from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, model_validator
 
 from tramwear_cli.choices import check_choice
 from tramwear_cli.scenario.orders import parse_orders
@@ -171,6 +171,20 @@ class SolverModel(_Section):
     E(42) is 0.0189 / 0.0223 / 0.0244 / 0.0242 at 12×6 / 16×8 / 24×12 / 48×24, so 24×12 is the
     coarsest grid within 1 % of max |E| of the finer ones (docs/simulation.md, "Numbers");
     tread patches converge at 12×6 already (front inner within 1.5 %), which is ≈ 2.2× faster."""
+    force_grid: tuple[Annotated[Integer, Field(ge=2, le=100)], Annotated[Integer, Field(ge=2, le=100)]] | None = None
+    """FASTSIM elements of the creep forces at every step [nx, ny], no finer than
+    ``fastsim_grid`` (which stays the wear's grid); null (default): ``fastsim_grid`` for both.
+    A coarser force grid is a draft setting: at R = 60 m, 12×6 makes FASTSIM's share of a
+    step 4× cheaper but moves E by 6.7 % of max |E| on the front outer wheel (0.8 % on the
+    inner): the dynamics depends on the creep forces' slopes, which coarse grids resolve
+    worse than the forces (docs/simulation.md, "Discretisation and cost")."""
+    wear_sample_mm: Number = Field(1.0, ge=0.0, le=10.0)
+    """Rolling distance between evaluations of the wear while it is recorded (mm): the wear
+    is evaluated every ``floor(wear_sample_mm / (V dt))`` steps (0: every step) and laid over
+    the material swept in between, centred on the evaluation (``kernel.integrate_kernel``).
+    It does not act on the dynamics. The hold attenuates order θ by sinc(θ s / 2r): 0.08 % at
+    order 45 for 1 mm (r = 0.32 m). At R = 60 m (4 steps) E moved by < 0.1 % of max |E| against every step.
+    Keep it below the bin length (2.8 mm at 720 bins)."""
     settle_s: Number = Field(0.3, ge=0.0, le=60.0)
     """True dynamics run from the Newton steady state before the OOR is applied (s): a check
     that the state is steady (the steady state itself does not depend on it)."""
@@ -186,6 +200,15 @@ class SolverModel(_Section):
     model linearised once at the settled state (docs/linear.md; same unit rows, milliseconds
     per order; E within 3.3 % of max |E| of the time domain at R = 60 m for tread and flank
     contact; not valid yet for a wheel in conformal flange-root contact, docs/linear.md)."""
+
+    @model_validator(mode="after")
+    def _force_grid_within_fastsim_grid(self) -> "SolverModel":
+        if self.force_grid is not None and any(f > w for f, w in zip(self.force_grid, self.fastsim_grid)):
+            raise ValueError(
+                f"force_grid {list(self.force_grid)} is finer than fastsim_grid {list(self.fastsim_grid)}; "
+                f"fastsim_grid is the finest grid a run uses (the wear's): refine it too, or set force_grid "
+                f"to null for one grid")
+        return self
 
 
 class CaseModel(_Section):

@@ -45,13 +45,53 @@ class Structure(NamedTuple):
     contact_damping: np.ndarray  # (4,) normal damping of each wheel's contact patches, N s/m
     rail_dof: np.ndarray    # (4, 2) int: q index of the rail mass under wheel w (lateral, vertical); -1 rigid track
     rail_inv_mass: np.ndarray  # (4, 2) 1/mass of those rail masses (1/kg); 0 rigid track
+    # The same matrices as sparse index lists (``sparse_patterns``; the kernel's products use
+    # these). AK and AC are 3 % and 10 % full: the rubber's Maxwell arms (120 of 174
+    # coordinates at R = 60 m) couple only to the elements they act on.
+    sq_ptr: np.ndarray      # (n + 1,) int: row i's entries of AK and AC are sq_ptr[i]:sq_ptr[i+1]
+    sq_col: np.ndarray      # int: their columns, ascending (the union of both patterns)
+    sq_k: np.ndarray        # AK there
+    sq_c: np.ndarray        # AC there
+    rim_ptr: np.ndarray     # (25,) int: row 6 w + r of rim_map has entries rim_ptr[6w+r]:rim_ptr[6w+r+1]
+    rim_col: np.ndarray     # int: their columns, ascending
+    rim_val: np.ndarray     # rim_map there
+    bw_ptr: np.ndarray      # (5,) int: wheel w's rows of Bw with a non-zero entry are
+    bw_row: np.ndarray      # bw_row[bw_ptr[w]:bw_ptr[w+1]] (ascending)
+
+    def with_matrices(self, **dense) -> "Structure":
+        """A copy with some dense arrays replaced (``a0``, ``AK``, ``AC``, ``Bw``,
+        ``rim_map``) and the sparse lists rebuilt from them."""
+        s = self._replace(**dense)
+        return s._replace(**sparse_patterns(s.AK, s.AC, s.rim_map, s.Bw))
+
+
+def sparse_patterns(AK: np.ndarray, AC: np.ndarray, rim_map: np.ndarray, Bw: np.ndarray) -> dict:
+    """The sparse fields of ``Structure`` from its dense matrices. Each kept entry is added
+    in the order of the dense loop and only exact zeros are left out (x - 0.0 = x), so the
+    kernel's products give the same bits as the dense ones."""
+    n = AK.shape[0]
+    pattern = (AK != 0.0) | (AC != 0.0)
+    rows, cols = np.nonzero(pattern)
+    rim = rim_map.reshape(4 * 6, n)
+    rim_rows, rim_cols = np.nonzero(rim != 0.0)
+    bw_rows = [np.flatnonzero(np.any(Bw[w] != 0.0, axis=1)) for w in range(4)]
+    index = lambda a: np.ascontiguousarray(a, dtype=np.int64)  # noqa: E731
+    return dict(
+        sq_ptr=index(np.searchsorted(rows, np.arange(n + 1))), sq_col=index(cols),
+        sq_k=_f64(AK[rows, cols]), sq_c=_f64(AC[rows, cols]),
+        rim_ptr=index(np.searchsorted(rim_rows, np.arange(4 * 6 + 1))), rim_col=index(rim_cols),
+        rim_val=_f64(rim[rim_rows, rim_cols]),
+        bw_ptr=index(np.cumsum([0] + [len(r) for r in bw_rows])), bw_row=index(np.concatenate(bw_rows)))
 
 
 class Params(NamedTuple):
     par: np.ndarray         # (P_SIZE,) scalar parameters, slots ``layout.P_*``
     wear: np.ndarray        # KTH wear map (``wear.kth.WearMap.as_array``)
-    nx: int                 # FASTSIM elements along the rolling direction
-    ny: int                 # and across
+    nx: int                 # FASTSIM elements along the rolling direction, for the wear
+    ny: int                 # and across (``solver.fastsim_grid``)
+    force_nx: int           # FASTSIM grid of the creep forces (``solver.force_grid``;
+    force_ny: int           # equal to nx, ny by default: one FASTSIM call per patch)
+    wear_every: int         # steps per wear evaluation while recording (``solver.wear_sample_mm``)
 
 
 class Excitation(NamedTuple):
@@ -104,6 +144,9 @@ class Recorder(NamedTuple):
     no_contact_steps: np.ndarray  # (4,) int, steps since the wheel last had contact
     last_patches: np.ndarray     # (4, MAX_PATCHES, K_SIZE) contact of the final state
     last_n_patches: np.ndarray   # (4,) int
+    block_state: np.ndarray      # (4, 2) rolling angle at the start of the wear block, and at its evaluation
+    wear_hold: np.ndarray        # (4, MAX_PATCHES, 2) the block's evaluated patches: depth (m), angle offset x_wear / r
+    hold_count: np.ndarray       # (4,) int: patches held
 
 
 def new_workspace(n_dof: int, n_wheel_samples: int, nx: int, ny: int) -> Workspace:
@@ -123,7 +166,9 @@ def new_recorder(n_bins: int) -> Recorder:
     return Recorder(
         wear_bins=np.zeros((4, n_bins)), record_state=np.zeros((4, 3)), stats=stats,
         climb_state=np.zeros(4), no_contact_steps=np.zeros(4, dtype=np.int64),
-        last_patches=np.zeros((4, MAX_PATCHES, L.K_SIZE)), last_n_patches=np.zeros(4, dtype=np.int64))
+        last_patches=np.zeros((4, MAX_PATCHES, L.K_SIZE)), last_n_patches=np.zeros(4, dtype=np.int64),
+        block_state=np.zeros((4, 2)), wear_hold=np.zeros((4, MAX_PATCHES, 2)),
+        hold_count=np.zeros(4, dtype=np.int64))
 
 
 def _f64(a) -> np.ndarray:

@@ -100,6 +100,24 @@ def oor_deviation_rate(ex, w, ramp, beta_c, beta_rate):
 
 
 @njit(cache=True)
+def creep_fastsim(need_fields, pm, a, b, normal, G, c11, c22, c23, mu, fA, fB, V, flex, xi_x, xi_y, phi, ws):
+    """FASTSIM's (fx, fy, mz) of a patch on the force grid (``pm.force_nx`` × ``pm.force_ny``)
+    for the dynamics, and with ``need_fields`` the element fields of the wear grid (``pm.nx``
+    × ``pm.ny``) in ``ws.p`` … ``ws.xc`` (the same contact resolved more finely, its forces
+    unused). Where the two grids are the same, one call on it."""
+    p, q, vs, slip, dx, xc = ws.p, ws.q, ws.vs, ws.slip, ws.dx, ws.xc
+    if pm.force_nx == pm.nx and pm.force_ny == pm.ny:
+        return fastsim_kernel(a, b, normal, G, c11, c22, c23, mu, fA, fB, V, flex, xi_x, xi_y, phi,
+                              pm.nx, pm.ny, p, q, vs, slip, dx, xc)
+    forces = fastsim_kernel(a, b, normal, G, c11, c22, c23, mu, fA, fB, V, flex, xi_x, xi_y, phi,
+                            pm.force_nx, pm.force_ny, p, q, vs, slip, dx, xc)
+    if need_fields:
+        fastsim_kernel(a, b, normal, G, c11, c22, c23, mu, fA, fB, V, flex, xi_x, xi_y, phi,
+                       pm.nx, pm.ny, p, q, vs, slip, dx, xc)
+    return forces
+
+
+@njit(cache=True)
 def wheel_contact_kernel(w, disp, vel, beta, ramp, st, ex, pm, tables, with_wear, ws):
     """Contact of wheel (rim) ``w`` with its rail.
 
@@ -221,27 +239,28 @@ def wheel_contact_kernel(w, disp, vel, beta, ramp, st, ex, pm, tables, with_wear
         xi_y = (vy * ycy + vz * ycz) / V
         phi = ((wy) * nny + (wz + Om) * nnz) / V
 
+        # Only the running surface (tread and flange root) carries the radius deviation;
+        # flank wear thins the flange instead and is not evaluated (profiles/regions.py).
+        wear_here = with_wear and abs(delta) <= par[P_TREAD_MAX_ANGLE]
         c11, c22, c23, c33 = kalker_coefficients_kernel(a / b, nu)
         if par[P_METHOD] == 0.0:
-            fx, fy, mz = fastsim_kernel(a, b, normal, G, c11, c22, c23, mu0, fA, fB, V, 1.0,
-                                        xi_x, xi_y, phi, nx, ny, p, q, vs, slip, dx, xc)
+            fx, fy, mz = creep_fastsim(wear_here, pm, a, b, normal, G, c11, c22, c23, mu0, fA, fB, V,
+                                       1.0, xi_x, xi_y, phi, ws)
         else:
             # Polach's method for the forces, FASTSIM with the matching reduced slope and the
-            # same friction level for the element fields that the wear model needs
-            # (docs/design.md §4). Polach's friction uses the global slip velocity (docs/references.md §4.1).
+            # same friction level for the spin moment and the element fields that the wear
+            # model needs (docs/design.md §4). Polach's friction uses the global slip velocity
+            # (docs/references.md §4.1).
             mu = polach_global_mu_kernel(mu0, fA, fB, V, xi_x, xi_y)
             fx, fy = polach_kernel(a, b, normal, G, c11, c22, c23, mu, par[P_KA], par[P_KS],
                                    xi_x, xi_y, phi)
             flex = fastsim_flex_factor_kernel(a, b, normal, G, c11, c22, mu, par[P_KA],
                                               par[P_KS], xi_x, xi_y, phi)
-            fx_fs, fy_fs, mz = fastsim_kernel(a, b, normal, G, c11, c22, c23, mu, 0.0, 0.0, V,
-                                              flex, xi_x, xi_y, phi, nx, ny,
-                                              p, q, vs, slip, dx, xc)
+            fx_fs, fy_fs, mz = creep_fastsim(wear_here, pm, a, b, normal, G, c11, c22, c23, mu, 0.0,
+                                             0.0, V, flex, xi_x, xi_y, phi, ws)
         depth = 0.0
         x_wear = 0.0
-        # Only the running surface (tread and flange root) carries the radius deviation;
-        # flank wear thins the flange instead and is not evaluated (profiles/regions.py).
-        if with_wear and abs(delta) <= par[P_TREAD_MAX_ANGLE]:
+        if wear_here:
             # peak (Pa) of FASTSIM's parabolic pressure, 2N/(pi a b): 4/3 of Hertz's
             # (Kalker 1982; docs/references.md §3.3), the pressure the wear map reads
             p_peak = 2.0 * normal / (math.pi * a * b)
@@ -309,42 +328,71 @@ def _apply_rail_reaction(acc, st, ws, w):
 
 
 @njit(cache=True)
+def structural_accelerations(q, v, acc, st, ex):
+    """acc = M^-1 (f_const - K q - C v) - extra_damping * v: the linear structure alone, over
+    the non-zero entries of M^-1 K and M^-1 C (``bundles.sparse_patterns``: same bits as
+    the dense product, a tenth of its work with the rubber's Maxwell arms)."""
+    ptr, col, AK, AC = st.sq_ptr, st.sq_col, st.sq_k, st.sq_c
+    a0 = st.a0
+    extra_damping = ex.extra_damping
+    for i in range(q.shape[0]):
+        s = a0[i] - extra_damping[i] * v[i]
+        for e in range(ptr[i], ptr[i + 1]):
+            j = col[e]
+            s -= AK[e] * q[j] + AC[e] * v[j]
+        acc[i] = s
+
+
+@njit(cache=True)
+def rim_motion(st, w, q, v, disp, vel):
+    """Rim w's displacement ``disp`` and its rate ``vel`` ([ux, uy, uz, rx, ry, rz], track
+    frame) from the state: ``rim_map[w] @ q`` and ``rim_map[w] @ v`` (over its non-zero
+    entries)."""
+    ptr, col, val = st.rim_ptr, st.rim_col, st.rim_val
+    for r in range(6):
+        sd = 0.0
+        sv = 0.0
+        row = 6 * w + r
+        for e in range(ptr[row], ptr[row + 1]):
+            j = col[e]
+            sd += val[e] * q[j]
+            sv += val[e] * v[j]
+        disp[r] = sd
+        vel[r] = sv
+
+
+@njit(cache=True)
+def add_rim_wrench(st, w, wrench, acc):
+    """acc += M^-1 rim_map[w]^T wrench: the accelerations of a wrench on rim w (on the
+    coordinates it reaches, ``st.bw_row``)."""
+    Bw = st.Bw
+    for e in range(st.bw_ptr[w], st.bw_ptr[w + 1]):
+        i = st.bw_row[e]
+        s = 0.0
+        for r in range(6):
+            s += Bw[w, i, r] * wrench[r]
+        acc[i] += s
+
+
+@njit(cache=True)
 def _accelerations(q, v, t, acc, st, ex, pm, tables, with_wear, ws):
     """acc = M^-1 (f_const - K q - C v + contact) - extra_damping * v; fills the patches of
     every wheel (``ws.patches``) and their rolling angles ``ws.beta`` (rad) at time t."""
-    n = q.shape[0]
-    a0, AK, AC, Bw, rim_map = st.a0, st.AK, st.AC, st.Bw, st.rim_map
-    extra_damping = ex.extra_damping
-    disp = ws.disp
-    vel = ws.vel
-    for i in range(n):
-        s = a0[i] - extra_damping[i] * v[i]
-        for j in range(n):
-            s -= AK[i, j] * q[j] + AC[i, j] * v[j]
-        acc[i] = s
+    structural_accelerations(q, v, acc, st, ex)
     ramp = 1.0
     if ex.ramp_time > 0.0 and t < ex.ramp_time:
         # Raised-cosine ramp of the OOR amplitude: avoids exciting the structural modes with a
         # step and so shortens the transient before recording.
         ramp = 0.5 - 0.5 * math.cos(math.pi * t / ex.ramp_time)
+    disp = ws.disp
+    vel = ws.vel
     for w in range(4):
-        for r in range(6):
-            sd = 0.0
-            sv = 0.0
-            for j in range(n):
-                sd += rim_map[w, r, j] * q[j]
-                sv += rim_map[w, r, j] * v[j]
-            disp[r] = sd
-            vel[r] = sv
+        rim_motion(st, w, q, v, disp, vel)
         ws.beta[w] = pm.par[P_SPIN_RATE] * t + disp[4] - ex.spin_row0[w]
         _load_rail_state(q, v, st, ws, w)
         ws.n_patches[w] = wheel_contact_kernel(w, disp, vel, ws.beta[w], ramp, st, ex, pm, tables,
                                                with_wear, ws)
-        for i in range(n):
-            s = 0.0
-            for r in range(6):
-                s += Bw[w, i, r] * ws.wrench[r]
-            acc[i] += s
+        add_rim_wrench(st, w, ws.wrench, acc)
         _apply_rail_reaction(acc, st, ws, w)
 
 
@@ -430,9 +478,25 @@ def failure_status(q, v, st, pm, ws, rec, loss_limit, climb_alpha):
 
 
 @njit(cache=True)
-def record_step(ws, rec, target):
-    """Lay the step's wear on the circumference and add its contact statistics, for every
-    wheel still recording (``integrate_kernel``'s docstring)."""
+def _lay_wear_block(wear_bins, rec, w, start, lo, hi, beta_end):
+    """Lay wheel w's held wear evaluation on the circumference over the block's swept
+    material interval [start + lo, start + hi] (rolling angles relative to the recording's
+    start), each patch at its material angle: its own offset x_wear / r, and the rotation
+    from the block's centre to the instant of the evaluation (which the block is centred on)."""
+    block_start = rec.block_state[w, 0]
+    offset = rec.block_state[w, 1] - block_start
+    centring = offset - 0.5 * (beta_end - block_start)
+    for k in range(rec.hold_count[w]):
+        shift = rec.wear_hold[w, k, 1] + centring
+        accumulate_arc_kernel(wear_bins[w], start + lo + shift, start + hi + shift, rec.wear_hold[w, k, 0])
+
+
+@njit(cache=True)
+def record_step(ws, rec, target, block_pos, block_len, evaluated):
+    """Add the step's contact statistics and lay the wear on the circumference, for every
+    wheel still recording (``integrate_kernel``'s docstring): ``block_pos`` is the step's
+    position in its wear block of ``block_len`` steps, ``evaluated`` whether the wear was
+    evaluated at this step."""
     wear_bins = rec.wear_bins
     record_state = rec.record_state
     beta = ws.beta
@@ -443,12 +507,32 @@ def record_step(ws, rec, target):
         if record_state[w, 1] == 0.0:
             record_state[w, 0] = bprev
             record_state[w, 1] = 1.0
+        if block_pos == 0:
+            rec.block_state[w, 0] = bprev
         lo = bprev - record_state[w, 0]
         hi = beta[w] - record_state[w, 0]
+        done = False
         if hi >= target:
             hi = target
             record_state[w, 1] = 0.0
             record_state[w, 2] = 1.0
+            done = True
+        if evaluated:   # hold the running-surface patches' wear for the block
+            held = 0
+            for k in range(ws.n_patches[w]):
+                pk = ws.patches[w, k]
+                if pk[K_WEAR_DEPTH] > 0.0:
+                    rec.wear_hold[w, held, 0] = pk[K_WEAR_DEPTH]
+                    rec.wear_hold[w, held, 1] = pk[K_X_WEAR] / pk[K_RADIUS]
+                    held += 1
+            rec.hold_count[w] = held
+            rec.block_state[w, 1] = beta[w]
+        if block_pos == block_len - 1 or done:
+            # The block ends here (or the recording does, mid-block: a block cut short before
+            # its evaluation keeps the previous block's, one block in thousands).
+            block_lo = rec.block_state[w, 0] - record_state[w, 0]
+            if hi > block_lo:
+                _lay_wear_block(wear_bins, rec, w, record_state[w, 0], block_lo, hi, beta[w])
         if hi <= lo:
             continue
         frac = (hi - lo) / (beta[w] - bprev)
@@ -460,12 +544,6 @@ def record_step(ws, rec, target):
         n_w = ws.n_patches[w]
         for k in range(n_w):
             pk = ws.patches[w, k]
-            # Centre the swept interval on the angle at which the wear was evaluated
-            # (the end of the step), at the material angle of the wear position.
-            shift = pk[K_X_WEAR] / pk[K_RADIUS] + 0.5 * (beta[w] - bprev)
-            if pk[K_WEAR_DEPTH] > 0.0:  # running-surface patches only (see above)
-                accumulate_arc_kernel(wear_bins[w], record_state[w, 0] + lo + shift,
-                                      record_state[w, 0] + hi + shift, pk[K_WEAR_DEPTH])
             nk = pk[K_NORMAL]
             n_tot += nk
             xi_x += nk * pk[K_XI_X]
@@ -501,10 +579,13 @@ def integrate_kernel(q, v, t_start, n_steps, record_from_step, record_revolution
     passed the same number of times. ``record_revolutions <= 0`` records nothing.
     rec.record_state[w] = (beta at start, 1 while recording, 1 when done).
 
-    Wear bookkeeping (docs/design.md §2 step 3): each step every patch's wear depth per passage
-    is laid on the circumference over the material-angle interval swept during the step,
-    centred on the material angle of the patch's wear position
-    (``wear.accumulate_arc_kernel``, conservative).
+    Wear bookkeeping (docs/design.md §2 step 3): the recording is cut into blocks of
+    ``pm.wear_every`` steps; the wear is evaluated once per block, at the step that ends
+    nearest its middle, and every patch's wear depth per passage is laid on the circumference
+    over the material-angle interval swept during the block, centred on the material angle
+    of the patch's wear position at the evaluation (``wear.accumulate_arc_kernel``,
+    conservative; the blocks tile the recording, so every material point is passed
+    ``record_revolutions`` times). With one step per block this is the step-by-step rule.
 
     Returns (status, steps done). ``rec.last_patches``/``rec.last_n_patches`` hold the
     contact of the final state; ``rec.climb_state[w]`` the running Y/Q average.
@@ -516,21 +597,24 @@ def integrate_kernel(q, v, t_start, n_steps, record_from_step, record_revolution
     # Y/Q is averaged exponentially over the climb distance (EN 14363 uses 2 m).
     climb_alpha = min(1.0, par[P_SPEED] * dt / par[P_CLIMB_DISTANCE])
     target = 2.0 * math.pi * record_revolutions
+    block_len = max(1, pm.wear_every)
+    evaluate_at = (block_len + 1) // 2 - 1   # position in the block whose step ends nearest its middle
 
     _accelerations(q, v, t_start, ws.acc, st, ex, pm, tables, False, ws)
     status = STATUS_OK
     step = 0
     while step < n_steps:
         t = t_start + (step + 1) * dt
-        # Wear only where it is recorded (it does not act on the dynamics).
-        with_wear = record_revolutions > 0 and step + 1 >= record_from_step
+        # Wear only where it is recorded, once per block (it does not act on the dynamics).
+        block_pos = (step + 1 - record_from_step) % block_len
+        with_wear = record_revolutions > 0 and step + 1 >= record_from_step and block_pos == evaluate_at
         verlet_step(q, v, t, dt, st, ex, pm, tables, with_wear, ws)
         step += 1
         status = failure_status(q, v, st, pm, ws, rec, loss_limit, climb_alpha)
         if status != STATUS_OK:
             break
         if record_revolutions > 0 and step >= record_from_step:
-            record_step(ws, rec, target)
+            record_step(ws, rec, target, block_pos, block_len, with_wear)
     for w in range(4):
         rec.last_n_patches[w] = ws.n_patches[w]
         for k in range(MAX_PATCHES):

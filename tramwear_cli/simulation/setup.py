@@ -20,7 +20,7 @@ from tramwear_cli.profiles import load_rail_profile, load_wheel_profile
 from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.profiles.regions import flank_angle_rad, running_surface_max_angle_rad
 from tramwear_cli.simulation import layout as L
-from tramwear_cli.simulation.bundles import Params, Structure, Workspace, new_workspace
+from tramwear_cli.simulation.bundles import Params, Structure, Workspace, new_workspace, sparse_patterns
 from tramwear_cli.track.curve import rail_offsets
 from tramwear_cli.track.elastic import rail_dofs, with_rail_masses
 from tramwear_cli.track.support import NORMAL_CONTACT_DAMPING_NSPM, support_of
@@ -46,6 +46,12 @@ refined between samples, so 0.25 mm resolves even the ≈1 mm wide flange patch.
 
 LOSS_OF_CONTACT_S = 0.02
 """A wheel without any contact for longer than this ends the run (loss of contact)."""
+
+
+def wear_every_steps(wear_sample_mm: float, speed_mps: float, time_step_s: float) -> int:
+    """Steps per wear evaluation: as many as roll at most ``wear_sample_mm`` (at least one)."""
+    per_step_mm = 1.0e3 * speed_mps * time_step_s
+    return max(1, int(math.floor(wear_sample_mm / per_step_mm + 1.0e-9)))
 
 
 def nadal_limit(flange_angle_rad: float, mu: float) -> float:
@@ -126,6 +132,7 @@ def _kernel_inputs(track, operation, vehicle, contact, solver, params: TramParam
     wheel_profile = load_wheel_profile(contact.wheel_profile, ds=WHEEL_SEARCH_STEP_M)
     tables = contact_tables(wheel_profile, load_rail_profile(contact.rail_profile), r0=model.r0)
     nx, ny = (int(v) for v in solver.fastsim_grid)
+    force_nx, force_ny = (nx, ny) if solver.force_grid is None else (int(v) for v in solver.force_grid)
 
     par = np.zeros(L.P_SIZE)
     par[L.P_SPEED] = speed
@@ -155,7 +162,9 @@ def _kernel_inputs(track, operation, vehicle, contact, solver, params: TramParam
         model=model,
         structure=structure_of(model, track.curve_radius_m),
         tables=tables,
-        params=Params(par=par, wear=simulation_wear_map(contact).as_array(), nx=nx, ny=ny),
+        params=Params(par=par, wear=simulation_wear_map(contact).as_array(), nx=nx, ny=ny,
+                      force_nx=force_nx, force_ny=force_ny,
+                      wear_every=wear_every_steps(solver.wear_sample_mm, speed, float(solver.time_step_s))),
         workspace=new_workspace(model.n_dof, tables.w_dr.size, nx, ny),
         n_bins=int(solver.circumferential_bins),
         revolutions=int(solver.revolutions),
@@ -182,11 +191,14 @@ def structure_of(model: VehicleModel, curve_radius_m: float | None) -> Structure
     rail_inv_mass = np.zeros(rail_dof.shape)
     has_rail = rail_dof >= 0
     rail_inv_mass[has_rail] = 1.0 / np.diag(model.M)[rail_dof[has_rail]]
+    AK = np.ascontiguousarray(Minv @ model.K)
+    AC = np.ascontiguousarray(Minv @ model.C)
+    Bw = np.ascontiguousarray(np.stack([Minv @ rim_map[w].T for w in range(4)]))
     return Structure(
         a0=np.ascontiguousarray(Minv @ model.f_const),
-        AK=np.ascontiguousarray(Minv @ model.K),
-        AC=np.ascontiguousarray(Minv @ model.C),
-        Bw=np.ascontiguousarray(np.stack([Minv @ rim_map[w].T for w in range(4)])),
+        AK=AK,
+        AC=AC,
+        Bw=Bw,
         rim_map=rim_map,
         rim_centre=np.ascontiguousarray(model.rim_centre, dtype=np.float64),
         side=np.ascontiguousarray(model.side, dtype=np.float64),
@@ -196,4 +208,5 @@ def structure_of(model: VehicleModel, curve_radius_m: float | None) -> Structure
         contact_damping=np.full(4, NORMAL_CONTACT_DAMPING_NSPM),  # track.support
         rail_dof=rail_dof,
         rail_inv_mass=rail_inv_mass,
+        **sparse_patterns(AK, AC, rim_map, Bw),
     )
