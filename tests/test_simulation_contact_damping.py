@@ -14,7 +14,7 @@ import pytest
 
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.bundles import excitation
-from tramwear_cli.track.support import NORMAL_CONTACT_DAMPING_NSPM
+from tramwear_cli.contact.damping import NORMAL_CONTACT_DAMPING_NSPM
 
 from helpers.wheel_on_rail import DROP_M, straight_inputs, wheel_contact
 

@@ -6,7 +6,7 @@ import pickle
 from tramwear_cli.scenario import load_scenario
 from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.simulation.setup import kernel_inputs
-from tramwear_cli.vehicle import model_from_case
+from tramwear_cli.simulation.vehicle_case import model_from_case
 
 
 def test_resolved_dict_and_model_give_the_same_inputs():

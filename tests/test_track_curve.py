@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from tramwear_cli.track import curvature, rail_offsets, rail_offsets_kernel
+from tramwear_cli.curve import curvature, rail_offsets, rail_offsets_kernel
 
 
 @pytest.mark.parametrize("radius", [25.0, 60.0, 600.0, -60.0])

@@ -16,12 +16,12 @@ import typer
 
 from tramwear_cli.commands.common import EXIT_USER_ERROR, add_command
 from tramwear_cli.scenario.schema import CaseModel
-from tramwear_cli.vehicle import case_modes
+from tramwear_cli.simulation.vehicle_case import case_modes
 
 
 def modes_result(case: CaseModel, case_id: str = "", parameters: Optional[dict[str, Any]] = None,
                  max_frequency_hz: Optional[float] = None) -> dict[str, Any]:
-    """Modes of one validated case with the spring contact (``vehicle.case_modes``) as plain
+    """Modes of one validated case with the spring contact (``simulation.vehicle_case.case_modes``) as plain
     data (JSON-ready); frequencies in Hz, contact stiffness in N/m. Labelled like the in-curve
     modes (``linear.modes``: one labelling, unique labels)."""
     from tramwear_cli.linear.modes import in_curve_modes

@@ -21,10 +21,12 @@ from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.profiles.regions import flank_angle_rad, running_surface_max_angle_rad
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.bundles import Params, Structure, Workspace, new_workspace
-from tramwear_cli.track.curve import rail_offsets
+from tramwear_cli.curve import rail_offsets
 from tramwear_cli.track.elastic import rail_dofs, with_rail_masses
-from tramwear_cli.track.support import NORMAL_CONTACT_DAMPING_NSPM, support_of
-from tramwear_cli.vehicle import DEFAULT_PARAMETERS, WHEELS, TramParameters, VehicleModel, model_from_case
+from tramwear_cli.contact.damping import NORMAL_CONTACT_DAMPING_NSPM
+from tramwear_cli.track.support import support_of
+from tramwear_cli.simulation.vehicle_case import model_from_case
+from tramwear_cli.vehicle import DEFAULT_PARAMETERS, WHEELS, TramParameters, VehicleModel
 from tramwear_cli.materials import STEEL_CONTACT_MODULUS_PA, STEEL_POISSON, STEEL_SHEAR_MODULUS_PA
 from tramwear_cli.wear import DEFAULT_HARDNESS_PA
 from tramwear_cli.wear.kth import DEFAULT_WEAR_MAP, TableWearMap, WearMap

@@ -21,8 +21,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from tramwear_cli.curve import curvature
 from tramwear_cli.profiles.geometry import HALF_CONTACT_SPACING_M, NOMINAL_ROLLING_RADIUS_M
-from tramwear_cli.track.curve import curvature
 from tramwear_cli.vehicle.axle_bridge import CONFIGS, FLEXIBLE_CONFIGS, RESILIENT_CONFIGS, point_transfer, reduce_bridge
 from tramwear_cli.vehicle.hysteretic import MaxwellChain, constant_loss_chain
 from tramwear_cli.vehicle.parameters import TramParameters, loss_factor_damping

@@ -11,7 +11,7 @@ The contact at each wheel is replaced by springs at the contact point (rim centr
   (c_y = G a b C22 / V), so the lateral wheel-on-rail modes are upper bounds;
 - no longitudinal spring: the wheels roll and spin freely (IRW), so the spin coordinates stay
   rigid-body modes (reported as such and not listed);
-- the simulation's normal contact damping (``track.support``) as a vertical dashpot beside the
+- the simulation's normal contact damping (``contact.damping``) as a vertical dashpot beside the
   vertical spring.
 """
 
@@ -23,8 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from tramwear_cli.contact.damping import NORMAL_CONTACT_DAMPING_NSPM
 from tramwear_cli.contact.hertz import hertz_from_force_kernel
-from tramwear_cli.track.support import NORMAL_CONTACT_DAMPING_NSPM
 from tramwear_cli.vehicle.model import VehicleModel
 from tramwear_cli.materials import STEEL_POISSON, STEEL_SHEAR_MODULUS_PA, STEEL_YOUNG_MODULUS_PA, contact_modulus
 

@@ -8,6 +8,9 @@ is exact and stable down to straight track (κ = 0): dy = κx²/(1 + √(1 − �
 A wheel at (x, y, ψ) in the track frame is at y − dy and yaw ψ − dpsi relative to its rail
 (both rails are concentric with the centre line; the gauge widening in tight curves is not
 modelled).
+
+A module on the ground floor (no imports from the package): the vehicle model takes the
+curvature from it, the simulation's set-up the rail offsets.
 """
 
 from __future__ import annotations

@@ -1,6 +1,10 @@
-"""Build the vehicle model of a validated scenario case (``scenario.schema.CaseModel``).
+"""Build the vehicle model of a validated scenario case (``scenario.schema.CaseModel``), and
+its natural modes.
 
 The defaults of every key live in the schema only; this module reads the validated values.
+It stands above both the vehicle layer and the scenario layer (the scenario's schema takes
+its allowed values from the vehicle layer), beside ``simulation.setup``, the kernel's door
+from a case, which builds its model here.
 """
 
 from __future__ import annotations
@@ -8,16 +12,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import TYPE_CHECKING
 
 from tramwear_cli.profiles.geometry import HALF_CONTACT_SPACING_M
+from tramwear_cli.scenario.schema import CaseModel, case_speed_mps
 from tramwear_cli.vehicle.axle_bridge import BridgeMode, axle_bridge_modes
 from tramwear_cli.vehicle.model import VehicleModel, build_vehicle_model
 from tramwear_cli.vehicle.modes import ContactStiffness, Mode, default_contact_stiffness, vehicle_modes
 from tramwear_cli.vehicle.parameters import DEFAULT_PARAMETERS, TramParameters
-
-if TYPE_CHECKING:  # the scenario layer imports the vehicle layer's names at run time
-    from tramwear_cli.scenario.schema import CaseModel
 
 
 def cant_mm_to_rad(cant_mm: float) -> float:
@@ -34,8 +35,6 @@ def model_from_case(case: CaseModel, params: TramParameters = DEFAULT_PARAMETERS
 
 @lru_cache(maxsize=16)
 def _model(vehicle, track, operation, params: TramParameters) -> VehicleModel:
-    from tramwear_cli.scenario.schema import case_speed_mps
-
     return build_vehicle_model(
         params,
         flexibility=vehicle.flexibility,
