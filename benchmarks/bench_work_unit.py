@@ -27,9 +27,9 @@ _WARMUP = """
 import time
 t = time.perf_counter()
 from tramwear_cli.scenario import load_scenario
-from tramwear_cli.simulation.work_unit import kernel_inputs
+from tramwear_cli.simulation.setup import kernel_inputs
 from tramwear_cli.simulation.runs import run
-from tramwear_cli.simulation.work_unit import static_estimate
+from tramwear_cli.units.settle import static_estimate
 case = load_scenario("scenarios/r60.yaml").cases()[0].to_dict()
 inputs = kernel_inputs(case)
 q = static_estimate(inputs)
@@ -62,7 +62,8 @@ def main() -> None:
     import numpy as np
 
     from tramwear_cli.scenario import load_scenario
-    from tramwear_cli.simulation.work_unit import kernel_inputs, run_unit, settle_case
+    from tramwear_cli.simulation.setup import kernel_inputs
+    from tramwear_cli.units.work import run_unit, settle_case
 
     case = load_scenario(ROOT / "scenarios/r60.yaml", overrides=args.set).cases()[0].to_dict()
     inputs = kernel_inputs(case)

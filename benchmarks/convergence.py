@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def etc_for(overrides, orders, wheel, amplitude_scale=1.0):
     from tramwear_cli.etc import evolution_tendency
     from tramwear_cli.scenario import load_scenario
-    from tramwear_cli.simulation.work_unit import run_unit, settle_case
+    from tramwear_cli.units.work import run_unit, settle_case
 
     case = load_scenario(ROOT / "scenarios/r60.yaml", overrides=overrides).cases()[0].to_dict()
     case["excitation"]["amplitude_m"] *= amplitude_scale

@@ -4,7 +4,6 @@ workers, then `tramwear etc`; checks the store, the Parquet columns and the figu
 The numbers of smoke.yaml are not converged; this checks the chain, plus the physical
 identities the chain itself must keep (ETC definition, f = vθ/(2πr), λ = 2πr/θ)."""
 
-import importlib.util
 import json
 from pathlib import Path
 
@@ -17,12 +16,6 @@ from tramwear_cli.cli import app
 from tramwear_cli.study.columns import UNIT_SCHEMA
 
 SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "smoke.yaml"
-
-pytestmark = pytest.mark.skipif(
-    importlib.util.find_spec("tramwear_cli.simulation.work_unit") is None,
-    reason="the simulation work unit (tramwear_cli.simulation.work_unit) is not there yet",
-)
-
 
 def test_smoke_run_and_etc(tmp_path):
     runner = CliRunner()

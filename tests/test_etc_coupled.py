@@ -166,23 +166,25 @@ def test_superposition_against_a_simultaneous_run_of_the_real_simulation():
     direct run must use the units' transient, else it is off by 3.4 %)."""
     from tramwear_cli.etc import fourier_coefficient, harmonic_deviation
     from tramwear_cli.scenario import scenario_from_dict
-    from tramwear_cli.simulation import work_unit
     from tramwear_cli.simulation.runs import recording_steps, run
+    from tramwear_cli.simulation.setup import kernel_inputs
+    from tramwear_cli.units.recipes import transient_for
+    from tramwear_cli.units.work import run_unit, settle_case
 
     raw = {"name": "superposition", "base": {
         "track": {"curve_radius_m": 60}, "vehicle": {"flexibility": "D", "wheelset": "solid"},
         "excitation": {"orders": [12, 24], "wheels": ["front_outer", "front_inner"]},
         "solver": {"settle_s": 0.5, "transient_s": 0.1, "revolutions": 1}}}
     case = scenario_from_dict(raw).cases()[0].to_dict()
-    settled = work_unit.settle_case(case)
-    rows = pd.concat([work_unit.run_unit(case, settled, w, [12, 24]) for w in ("front_outer", "front_inner")])
+    settled = settle_case(case)
+    rows = pd.concat([run_unit(case, settled, w, [12, 24]) for w in ("front_outer", "front_inner")])
     rows["case_id"] = case["case_id"]
-    inputs = work_unit.kernel_inputs(case)
+    inputs = kernel_inputs(case)
     n_record = recording_steps(inputs, inputs.revolutions)
     for order in (12, 24):
         H = transfer_matrix(rows, order, ("front_outer", "front_inner"))
         # the units' transient (longer near lightly damped modes; one spin rate on a solid axle)
-        n_transient = int(round(work_unit.transient_for(inputs, settled, 0, float(order)) / inputs.dt))
+        n_transient = int(round(transient_for(inputs, settled, 0, float(order)) / inputs.dt))
         both = run(inputs, settled.q, settled.v, n_transient + n_record, oor_amp=np.array([A0, A0, 0.0, 0.0]),
                    oor_order=np.array([order, order, 0.0, 0.0]), ramp_s=0.5 * inputs.transient_s,
                    record_from_step=n_transient, revolutions=inputs.revolutions)

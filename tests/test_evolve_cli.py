@@ -10,9 +10,10 @@ import pytest
 from typer.testing import CliRunner
 
 from tramwear_cli.cli import app
+from tramwear_cli.evolve import simulate
 from tramwear_cli.simulation import layout as L
-from tramwear_cli.simulation import work_unit
-from tramwear_cli.simulation.work_unit import LINEAR_FORCE_BAND, linear_validity
+from tramwear_cli.units import work
+from tramwear_cli.units.rows import LINEAR_FORCE_BAND, linear_validity
 
 from test_evolve_loop import RADIUS, linear_response
 
@@ -32,9 +33,9 @@ class FakeSettled:
 
 @pytest.fixture
 def fake_simulation(monkeypatch):
-    monkeypatch.setattr(work_unit, "settle_case", lambda case: FakeSettled())
-    monkeypatch.setattr(work_unit, "SettledState", FakeSettled)
-    monkeypatch.setattr(work_unit, "spectrum_simulator", lambda case, settled: linear_response_on_bins)
+    monkeypatch.setattr(work, "settle_case", lambda case: FakeSettled())
+    monkeypatch.setattr(work, "SettledState", FakeSettled)
+    monkeypatch.setattr(simulate, "spectrum_simulator", lambda case, settled: linear_response_on_bins)
 
 
 def linear_response_on_bins(amp, order, phase):

@@ -8,7 +8,8 @@ import pytest
 from tramwear_cli.scenario import load_scenario
 from tramwear_cli.simulation.bundles import excitation
 from tramwear_cli.simulation.kernel import oor_deviation, oor_deviation_rate, oor_is_on
-from tramwear_cli.simulation.work_unit import oor_wear, settle_case, spectrum_run
+from tramwear_cli.units.recipes import oor_wear, spectrum_run
+from tramwear_cli.units.settle import settle_case
 
 ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
 

@@ -10,7 +10,7 @@ import pytest
 
 from tramwear_cli.etc import evolution_tendency
 from tramwear_cli.scenario import load_scenario
-from tramwear_cli.simulation.work_unit import run_unit, settle_case
+from tramwear_cli.units.work import run_unit, settle_case
 
 ORDERS = [2, 7, 16, 42]
 TOLERANCE = 0.05

@@ -22,7 +22,7 @@ from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.runs import run
 from tramwear_cli.simulation.setup import kernel_inputs
 from tramwear_cli.simulation.steady import accelerations
-from tramwear_cli.simulation.work_unit import static_estimate
+from tramwear_cli.units.settle import static_estimate
 
 from helpers.wheel_on_rail import DROP_M, straight_inputs, wheel_contact
 
@@ -197,7 +197,7 @@ import sys, numpy as np
 from tramwear_cli.scenario import load_scenario
 from tramwear_cli.simulation.setup import kernel_inputs
 from tramwear_cli.simulation.runs import run
-from tramwear_cli.simulation.work_unit import static_estimate
+from tramwear_cli.units.settle import static_estimate
 inputs = kernel_inputs(load_scenario("scenarios/r60.yaml").cases()[0].to_dict())
 q = static_estimate(inputs)
 amp = np.array([1e-6, 0, 0, 0])

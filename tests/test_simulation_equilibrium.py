@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 
 from tramwear_cli.scenario import load_scenario
-from tramwear_cli.simulation.inspect import angles_of_attack_mrad, force_balance, patch_table, wheel_forces
-from tramwear_cli.simulation.work_unit import kernel_inputs, settle_case, steady_curving_state
+from tramwear_cli.simulation.setup import kernel_inputs
+from tramwear_cli.units.inspect import angles_of_attack_mrad, force_balance, patch_table, wheel_forces
+from tramwear_cli.units.settle import settle_case, steady_curving_state
 
 FAST = ["solver.time_step_s=3e-5", "solver.settle_s=1.0", "solver.revolutions=1", "solver.transient_s=0.05"]
 

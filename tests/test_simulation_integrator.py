@@ -13,7 +13,7 @@ import pytest
 from tramwear_cli.scenario import load_scenario
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.runs import run
-from tramwear_cli.simulation.work_unit import kernel_inputs
+from tramwear_cli.simulation.setup import kernel_inputs
 
 ENERGY_TOLERANCE = 1.0e-3
 """Largest relative energy deviation over 0.4 s at dt = 2e-5 s. Velocity Verlet's energy error

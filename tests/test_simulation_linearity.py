@@ -10,7 +10,8 @@ import pytest
 
 from tramwear_cli.etc import evolution_tendency, fourier_coefficient, harmonic_deviation
 from tramwear_cli.scenario import load_scenario
-from tramwear_cli.simulation.work_unit import oor_wear, settle_case
+from tramwear_cli.units.recipes import oor_wear
+from tramwear_cli.units.settle import settle_case
 
 SHORT = ["solver.time_step_s=5e-5", "solver.settle_s=1.0", "solver.revolutions=2", "solver.transient_s=0.2"]
 ORDERS = (3, 17, 30)

@@ -1,12 +1,12 @@
-"""Stability limit of the explicit integrator (simulation.stability) against the analytic
+"""Stability limit of the explicit integrator (linear.stability) against the analytic
 limits of the scheme, and the case check of settle_case."""
 
 import numpy as np
 import pytest
 
 from tramwear_cli.scenario import load_scenario
-from tramwear_cli.simulation.stability import is_stable, spectral_radius, stability_limit, step_matrix
-from tramwear_cli.simulation.work_unit import SimulationFailure, settle_case
+from tramwear_cli.linear.stability import is_stable, spectral_radius, stability_limit, step_matrix
+from tramwear_cli.units.settle import SimulationFailure, settle_case
 
 
 def test_undamped_oscillator_limit_is_that_of_velocity_verlet():
@@ -45,7 +45,7 @@ def test_physical_growth_is_told_apart_from_numerical_instability():
     """A negatively damped oscillator (a = -ω² q + 2ζω v, ζ > 0: it grows at ζω): growth_rate
     finds σ = ζω and f = ω√(1-ζ²)/2π; a small step only reproduces that growth (stable in the
     sense of adding none), a step beyond ω dt = 2 adds its own."""
-    from tramwear_cli.simulation.stability import growth_rate
+    from tramwear_cli.linear.stability import growth_rate
 
     omega, zeta = 2 * np.pi * 60.0, 0.01
     a_q, a_v = np.array([[-omega ** 2]]), np.array([[2 * zeta * omega]])

@@ -3,8 +3,6 @@ case, in parallel with the case's units, and the store is the one the unsplit wo
 functions give (``settle_case`` with its baseline, then ``run_unit``), bit for bit but the
 wall times."""
 
-import importlib.util
-
 import numpy as np
 import pandas as pd
 import pytest
@@ -63,13 +61,11 @@ def test_a_failed_baseline_fails_its_cases_units_with_the_reason(tmp_path, monke
     assert store.read_manifest()["status"] == "complete_with_failures"
 
 
-@pytest.mark.skipif(importlib.util.find_spec("tramwear_cli.simulation.work_unit") is None,
-                    reason="the simulation layer is not there")
 def test_smoke_store_equals_the_unsplit_simulation(tmp_path):
     """scenarios/smoke.yaml with the real simulation on two workers: every unit file (all
     columns but the wall time) and the settled state are those of ``settle_case`` +
     ``run_unit`` called in one process, bit for bit."""
-    from tramwear_cli.simulation import work_unit
+    from tramwear_cli.units import work
 
     s = load_scenario(SCENARIOS / "smoke.yaml")
     store = ResultStore(tmp_path / "s")
@@ -77,14 +73,14 @@ def test_smoke_store_equals_the_unsplit_simulation(tmp_path):
     assert summary.counts["ok"] == 3
     keys = plan_units(s)
     split = store.read_units(keys).drop(columns=list(NONDETERMINISTIC_COLUMNS)).reset_index(drop=True)
-    unsplit = _unsplit_rows(work_unit, s, keys)
+    unsplit = _unsplit_rows(work, s, keys)
     assert split.columns.tolist() == unsplit.columns.tolist()
     for column in split.columns:  # exact: the lists of floats compared as their reprs
         assert repr(split[column].tolist()) == repr(unsplit[column].tolist()), column
 
     case = s.cases()[0]
     direct = tmp_path / "direct.npz"
-    work_unit.settle_case(case.to_dict()).save(direct)
+    work.settle_case(case.to_dict()).save(direct)
     with np.load(store.settled_path(case.case_id)) as a, np.load(direct) as b:
         assert sorted(a.files) == sorted(b.files)
         for name in a.files:

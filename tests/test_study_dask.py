@@ -8,11 +8,9 @@ message that asks for it."""
 import importlib.util
 
 import pandas as pd
-import pytest
 from helpers.cli import SCENARIOS, invoke, needs_dask
 from helpers.studies import FAKE, small_scenario, store_rows
 
-import tramwear_cli.study.backends as backends
 import tramwear_cli.study.executor as executor
 from tramwear_cli.study.columns import NONDETERMINISTIC_COLUMNS
 from tramwear_cli.study.runner import execute_run
@@ -25,7 +23,7 @@ def test_without_the_extra_dask_is_a_user_error_naming_the_install(tmp_path, mon
     monkeypatch.setattr(executor, "DEFAULT_WORK_MODULE", FAKE)
     real = importlib.util.find_spec
     # both hidden: the message must not depend on whether this environment has the extra
-    monkeypatch.setattr(backends.importlib.util, "find_spec",
+    monkeypatch.setattr(importlib.util, "find_spec",
                         lambda name, *a: None if name in ("dask", "distributed") else real(name, *a))
     result = invoke("run", SMOKE, "--out", tmp_path / "s", "--executor", "dask")
     assert result.exit_code == 2
@@ -93,7 +91,7 @@ def test_a_unit_that_kills_every_worker_is_recorded_as_failed(tmp_path, monkeypa
 
 @needs_dask
 def test_an_unreachable_scheduler_is_a_user_error(tmp_path, monkeypatch):
-    import tramwear_cli.study.dask_backend as dask_backend
+    import tramwear_cli.study.backends.dask as dask_backend
 
     monkeypatch.setattr(executor, "DEFAULT_WORK_MODULE", FAKE)
     monkeypatch.setattr(dask_backend, "CONNECT_TIMEOUT_S", 1)
@@ -103,8 +101,6 @@ def test_an_unreachable_scheduler_is_a_user_error(tmp_path, monkeypatch):
 
 
 @needs_dask
-@pytest.mark.skipif(importlib.util.find_spec("tramwear_cli.simulation.work_unit") is None,
-                    reason="the simulation layer is not there")
 def test_smoke_unit_files_identical_between_executors(tmp_path):
     """`tramwear run scenarios/smoke.yaml` with the real simulation: --executor dask gives the
     same unit files as --executor local, every column but the wall time."""

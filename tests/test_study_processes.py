@@ -118,7 +118,7 @@ def test_the_readme_python_api_example_is_a_guarded_script():
 POOL_START = """
 import os, sys, threading, time
 from pathlib import Path
-from tramwear_cli.study.backends import LocalPool
+from tramwear_cli.study.backends.local import LocalPool
 
 
 def main():

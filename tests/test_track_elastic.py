@@ -126,7 +126,7 @@ def test_settled_rail_deflection_is_load_over_stiffness(track):
     rail): the stated k with dashpots, the chain's k₀ with the hysteretic support (its Maxwell
     arms carry no static load)."""
     from tramwear_cli.simulation.steady import accelerations
-    from tramwear_cli.simulation.work_unit import steady_curving_state
+    from tramwear_cli.units.settle import steady_curving_state
     from tramwear_cli.track.elastic import support_chain
     from tramwear_cli.vehicle import DEFAULT_PARAMETERS as P
 

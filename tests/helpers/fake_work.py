@@ -1,4 +1,4 @@
-"""Test-only work functions with the contract of ``tramwear_cli.simulation.work_unit``.
+"""Test-only work functions with the contract of ``study.protocol.WorkFunctions`` (as ``tramwear_cli.units.work``).
 
 They produce rows of the documented shape with *synthetic* wear
 ``W(β) = c·cos(θβ + φ) + mean`` whose ETC is known in closed form:

@@ -47,7 +47,8 @@ def frf(
         user_error(str(exc))
     from tramwear_cli.linear.frf import frf_table, plot_frf
     from tramwear_cli.linear.jacobian import PatchMismatch, linearise_state
-    from tramwear_cli.simulation.work_unit import SimulationFailure, kernel_inputs, steady_curving_state
+    from tramwear_cli.simulation.setup import kernel_inputs
+    from tramwear_cli.units.settle import SimulationFailure, steady_curving_state
 
     folder = out if out is not None else Path("results") / f"{scenario.name}-frf"
     folder.mkdir(parents=True, exist_ok=True)

@@ -21,9 +21,9 @@ from tramwear_cli.simulation.vehicle_case import case_modes
 
 def modes_result(case: CaseModel, case_id: str = "", parameters: Optional[dict[str, Any]] = None,
                  max_frequency_hz: Optional[float] = None) -> dict[str, Any]:
-    """Modes of one validated case with the spring contact (``simulation.vehicle_case.case_modes``) as plain
-    data (JSON-ready); frequencies in Hz, contact stiffness in N/m. Labelled like the in-curve
-    modes (``linear.modes``: one labelling, unique labels)."""
+    """Modes of one validated case with the spring contact (``simulation.vehicle_case.case_modes``)
+    as plain data (JSON-ready); frequencies in Hz, contact stiffness in N/m. Labelled like the
+    in-curve modes (``linear.modes``: one labelling, unique labels)."""
     from tramwear_cli.linear.modes import in_curve_modes
     from tramwear_cli.vehicle.modes import contact_stiffness_matrix
 
@@ -102,7 +102,7 @@ def modes(
     modes (configurations C, D) are listed too.
     """
     from tramwear_cli.scenario import ScenarioError, load_scenario
-    from tramwear_cli.simulation.work_unit import SimulationFailure
+    from tramwear_cli.units.settle import SimulationFailure
 
     try:
         scenario = load_scenario(file, set_)
@@ -136,7 +136,8 @@ def case_in_curve_modes(case: CaseModel, case_id: str = "", parameters: Optional
     that state is unstable (which ``run`` rejects)."""
     from tramwear_cli.linear.jacobian import acceleration_jacobians
     from tramwear_cli.linear.modes import in_curve_modes
-    from tramwear_cli.simulation.work_unit import kernel_inputs, steady_curving_state
+    from tramwear_cli.simulation.setup import kernel_inputs
+    from tramwear_cli.units.settle import steady_curving_state
     from tramwear_cli.vehicle import axle_bridge_modes
     from tramwear_cli.vehicle.parameters import DEFAULT_PARAMETERS
 
@@ -163,8 +164,9 @@ def case_contact(case: CaseModel, case_id: str = "", parameters: Optional[dict[s
     """Settled curving state of one validated case (``simulation.settle_case``) as plain data:
     every wheel's patches, the angles of attack of the axle bridges and the force balance."""
     from tramwear_cli.simulation.contact_plot import wheel_placements
-    from tramwear_cli.simulation.inspect import angles_of_attack_mrad, force_balance, patch_table
-    from tramwear_cli.simulation.work_unit import kernel_inputs, settle_case
+    from tramwear_cli.units.inspect import angles_of_attack_mrad, force_balance, patch_table
+    from tramwear_cli.simulation.setup import kernel_inputs
+    from tramwear_cli.units.settle import settle_case
 
     inputs = kernel_inputs(case)
     settled = settle_case(case)
@@ -215,7 +217,7 @@ def contact(
     attack and the force balance against the centrifugal force.
     """
     from tramwear_cli.scenario import ScenarioError, load_scenario
-    from tramwear_cli.simulation.work_unit import SimulationFailure
+    from tramwear_cli.units.settle import SimulationFailure
 
     try:
         scenario = load_scenario(file, set_)

@@ -205,13 +205,14 @@ def evolve(
     phase_deg) and a figure of the order amplitudes over distance; re-running resumes after
     the last complete step. Exit code 1 if a step fails, 2 on user errors, 130 if interrupted.
     """
+    from tramwear_cli.evolve import simulate
     from tramwear_cli.evolve.loop import EvolutionFailure
     from tramwear_cli.evolve.run import EvolveFolder, EvolveInputs, run_evolution
     from tramwear_cli.excitation import OorFileError, read_oor_file
     from tramwear_cli.scenario import ScenarioError, load_scenario, parse_orders
-    from tramwear_cli.simulation import work_unit
     from tramwear_cli.study.runner import RESULTS_DIR
     from tramwear_cli.study.store import StoreError
+    from tramwear_cli.units import work
 
     if not distance_km > 0.0:
         raise _fail(f"--distance-km {distance_km:g}: must be > 0")
@@ -252,12 +253,12 @@ def evolve(
     inputs = EvolveInputs(case=case, spectra=spectra, files=files, orders=kept, distance_km=distance_km, steps=steps)
     folder = EvolveFolder(out if out is not None else RESULTS_DIR / f"{scenario.name}-evolve")
     try:
-        table = run_evolution(inputs, folder, settle=work_unit.settle_case, load_settled=work_unit.SettledState.load,
-                              make_simulate=work_unit.spectrum_simulator, fresh=not resume,
+        table = run_evolution(inputs, folder, settle=work.settle_case, load_settled=work.SettledState.load,
+                              make_simulate=simulate.spectrum_simulator, fresh=not resume,
                               command=["tramwear", *sys.argv[1:]], report=typer.echo)
     except StoreError as exc:
         raise _fail(str(exc)) from None
-    except (EvolutionFailure, work_unit.SimulationFailure) as exc:
+    except (EvolutionFailure, work.SimulationFailure) as exc:
         raise _fail(f"{folder.root}: {exc}; the steps before it are kept", code=EXIT_FAILED_UNITS) from None
     except KeyboardInterrupt:
         typer.echo(f"interrupted: {folder.table_path} holds the complete steps; run the same command again to "

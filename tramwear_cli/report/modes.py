@@ -1,7 +1,7 @@
 """Natural frequencies of a case's model near the ETC peaks.
 
 The model is built from the resolved case as ``tramwear modes`` builds it
-(``tramwear_cli.simulation.vehicle_case.case_modes``; vehicle on the track with the contact linearised
+(``simulation.vehicle_case.case_modes``; vehicle on the track with the contact linearised
 at the static wheel load, ``vehicle_modes``; docs/vehicle_model.md), plus the axle bridge's
 component modes. A mode is *near* a peak at f when |f_mode − f| ≤ max(rel·f, Δf), with
 Δf = v/(2πr) the frequency step between neighbouring orders (the ETC cannot place a peak
@@ -42,9 +42,9 @@ def _same_frequency_hz(f: float) -> float:
 
 
 def natural_modes(case: CaseModel | dict[str, Any]) -> tuple[NaturalMode, ...]:
-    """Natural modes of the case's model (``simulation.vehicle_case.case_modes``: vehicle on track and
-    axle-bridge component modes), sorted by frequency, modes of equal frequency merged
-    (module docstring); cached per model."""
+    """Natural modes of the case's model (``simulation.vehicle_case.case_modes``: vehicle on
+    track and axle-bridge component modes), sorted by frequency, modes of equal frequency
+    merged (module docstring); cached per model."""
     return _merged(vehicle_case_modes(CaseModel.from_resolved(case)))
 
 

@@ -56,7 +56,7 @@ def _silhouette(s, dr, r0, yaw):
 def placed_wheel(wheel, rail, patches: list[dict], placement: dict[str, float]):
     """The wheel profile (s, z in mm) at its settled place, and the wheel's contact points
     there. ``wheel``/``rail``: profile tables (m); ``patches``: the wheel's patches as in
-    ``simulation.inspect.patch_table``; ``placement``: from :func:`wheel_placements`.
+    ``units.inspect.patch_table``; ``placement``: from :func:`wheel_placements`.
 
     The silhouette of the yawed wheel is rolled about the wheel centre (r0 above the tape
     circle), then translated so that the contact point of the flattest patch meets the

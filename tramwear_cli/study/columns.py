@@ -1,4 +1,4 @@
-"""Columns of the per-unit result files (the contract of ``simulation.work_unit.run_unit``)."""
+"""Columns of the per-unit result files (the contract of ``units.rows``)."""
 
 from __future__ import annotations
 
@@ -47,7 +47,7 @@ ROW_COLUMNS: tuple[str, ...] = tuple(name for name in UNIT_SCHEMA.names if name 
 
 STATUSES: tuple[str, ...] = ("ok", "nonlinear", "failed")
 """``nonlinear``: the unit ran, but its response is not linear in the OOR (reason in ``reason``;
-``simulation.work_unit.linear_validity``); its E is computed and shown as not valid."""
+``units.rows.linear_validity``); its E is computed and shown as not valid."""
 
 NONDETERMINISTIC_COLUMNS: tuple[str, ...] = ("wall_time_s",)
 """Columns that measure the machine, not the physics (left out of determinism checks)."""

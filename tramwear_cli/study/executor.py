@@ -29,7 +29,7 @@ from tramwear_cli.study.backends import Backend, call_here, make_backend
 from tramwear_cli.study.store import TMP_MARK, ResultStore, UnitKey
 from tramwear_cli.study.tasks import WorkUnavailable, failure_reason
 
-DEFAULT_WORK_MODULE = "tramwear_cli.simulation.work_unit"
+DEFAULT_WORK_MODULE = "tramwear_cli.units.work"
 """Module providing the real work functions (the simulation layer)."""
 
 DEFAULT_JOBS = 2

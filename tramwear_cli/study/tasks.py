@@ -1,14 +1,15 @@
 """What runs on a worker (a local process, a Dask worker, or this process when ``--jobs 1``).
 
-The work functions come from a module (default ``tramwear_cli.simulation.work_unit``) with
+The work functions come from a module named by its import path (default
+``tramwear_cli.units.work``) with the members of ``study.protocol.WorkFunctions``:
 ``settle_case(case, baseline=False) -> state`` (the curving state), ``run_baseline(case,
 state) -> SettledState`` (the state with its no-OOR baseline), ``SettledState.load(path)``,
 ``settled.save(path)``, ``unit_runs(case, state, wheel, orders)`` (the OOR runs, which need
 no baseline), ``unit_rows(case, settled, runs) -> DataFrame`` (the rows: runs minus the
 baseline), ``SimulationFailure`` and, optionally, ``warm_up(case)`` (load the compiled
-kernels). The split lets a case's baseline run in parallel with its first units. The
-module is named by a string so that workers import it themselves; tests inject their own.
-This module is the one place that calls them.
+kernels; ``study.protocol.WarmUp``). The split lets a case's baseline run in parallel with
+its first units. The module is named by a string so that workers import it themselves;
+tests inject their own. This module is the one place that imports and calls them.
 
 Tasks write nothing: they return the settled state or the unit's runs, and the process
 that owns the store makes the rows and writes them (so workers need no shared file system).
@@ -29,6 +30,7 @@ import pyarrow as pa
 
 from tramwear_cli.scenario.values import WHEEL_NAMES
 from tramwear_cli.study.columns import failed_rows, to_arrow
+from tramwear_cli.study.protocol import WarmUp, WorkFunctions, WorkModule, missing_members
 from tramwear_cli.study.store import UnitKey, unit_status_of
 
 WORKER_ENV = {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
@@ -46,14 +48,19 @@ class SpawnedImport(RuntimeError):
     """A run was started while a worker process imported the main script (no ``__main__`` guard)."""
 
 
-def work(work_module: str):
+def work(work_module: WorkModule) -> WorkFunctions:
+    """The work functions of the module ``work_module`` (imported once per process)."""
     try:
-        return importlib.import_module(work_module)
+        module = importlib.import_module(work_module)
     except ImportError as exc:
         raise WorkUnavailable(
             f"the work functions in {work_module} cannot be imported ({exc}); "
             "the simulation layer is not installed or not finished"
         ) from exc
+    if not isinstance(module, WorkFunctions):
+        raise WorkUnavailable(f"{work_module} is not a module of work functions: it lacks "
+                              f"{', '.join(missing_members(module))} (study.protocol.WorkFunctions)")
+    return module
 
 
 def failure_reason(exc: BaseException) -> str:
@@ -67,18 +74,17 @@ def failure_reason(exc: BaseException) -> str:
 _WARM: set[str] = set()  # work modules warmed up in this process
 
 
-def warm_up(work_module: str, case: dict | None) -> None:
+def warm_up(work_module: WorkModule, case: dict | None) -> None:
     """Import the work functions and load their compiled kernels once per process."""
     module = work(work_module)
     if work_module in _WARM or case is None:
         return
     _WARM.add(work_module)
-    hook = getattr(module, "warm_up", None)
-    if hook is not None:
-        hook(case)
+    if isinstance(module, WarmUp):
+        module.warm_up(case)
 
 
-def init_local_worker(work_module: str, case: dict | None, environ: dict[str, str] | None = None,
+def init_local_worker(work_module: WorkModule, case: dict | None, environ: dict[str, str] | None = None,
                       owner: int | None = None) -> None:
     """Initializer of a local worker process: take the environment ``environ`` of the process
     ``owner`` that runs the study (a worker forked from a fork server has the server's), end
@@ -149,20 +155,20 @@ def _current_process():
 # tasks
 
 
-def settle_task(work_module: str, case: dict) -> tuple[Any, float]:
+def settle_task(work_module: WorkModule, case: dict) -> tuple[Any, float]:
     """Settle one case without its baseline: (state, wall time s). A ``SimulationFailure``
     propagates (its reason is recorded for the case's units); other exceptions too, as
     internal errors."""
     return _guarded(work_module, "settle_case", lambda module: module.settle_case(case, baseline=False))
 
 
-def baseline_task(work_module: str, case: dict, state: Any) -> tuple[Any, float]:
+def baseline_task(work_module: WorkModule, case: dict, state: Any) -> tuple[Any, float]:
     """The no-OOR baseline of a settled case: (the settled state with it, wall time s);
     failures as in ``settle_task``."""
     return _guarded(work_module, "run_baseline", lambda module: module.run_baseline(case, state))
 
 
-def _guarded(work_module: str, name: str, call) -> tuple[Any, float]:
+def _guarded(work_module: WorkModule, name: str, call) -> tuple[Any, float]:
     module = work(work_module)
     started = time.perf_counter()
     try:
@@ -174,7 +180,7 @@ def _guarded(work_module: str, name: str, call) -> tuple[Any, float]:
     return result, time.perf_counter() - started
 
 
-def load_settled(work_module: str, path: Path) -> Any:
+def load_settled(work_module: WorkModule, path: Path) -> Any:
     """A settled state saved in the store (resume)."""
     return work(work_module).SettledState.load(Path(path))
 
@@ -191,7 +197,7 @@ class SettleError(RuntimeError):
         self.reason = reason
 
 
-def unit_task(work_module: str, case: dict, state: Any, key: UnitKey) -> tuple[Any, float]:
+def unit_task(work_module: WorkModule, case: dict, state: Any, key: UnitKey) -> tuple[Any, float]:
     """Run one unit's OOR runs from the case's state: (the runs, wall time s); ``unit_table``
     makes its rows once the baseline is there. A failure is returned as the unit's failed
     table, never raised."""
@@ -207,7 +213,7 @@ def unit_task(work_module: str, case: dict, state: Any, key: UnitKey) -> tuple[A
     return runs, time.perf_counter() - started
 
 
-def unit_table(work_module: str, case: dict, settled: Any, key: UnitKey, runs: Any) -> pa.Table:
+def unit_table(work_module: WorkModule, case: dict, settled: Any, key: UnitKey, runs: Any) -> pa.Table:
     """The unit file's table from ``unit_task``'s runs and the case's settled state (with its
     baseline); a failure is recorded in the rows, never raised."""
     if isinstance(runs, pa.Table):  # already failed

@@ -1,73 +1,15 @@
-"""Where tasks run: this process (``--jobs 1``), local worker processes, or a Dask cluster.
-
-A backend submits a function call and returns a future (``concurrent.futures`` style:
-``done()``, ``result()``, ``exception()``); ``wait_first`` waits until one of several
-futures has finished. Tasks receive their inputs by value (the settled states are small).
-"""
+"""The local backends: this process (``--jobs 1``) or local worker processes."""
 
 from __future__ import annotations
 
-import importlib.util
 import os
 import threading
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from multiprocessing import get_all_start_methods, get_context
 from typing import Callable
 
+from tramwear_cli.study.backends.base import Backend, call_here
 from tramwear_cli.study.tasks import WORKER_ENV, init_local_worker, warm_up
-
-EXECUTORS = ("local", "dask")
-
-INSTALL_HINT = 'pip install -e ".[dask]"'
-
-
-class DaskUnavailable(RuntimeError):
-    """``--executor dask`` without the optional packages, or no cluster at the address."""
-
-
-def check_dask() -> None:
-    """Raise ``DaskUnavailable`` (with the install command) if dask or distributed is missing."""
-    missing = [name for name in ("dask", "distributed") if importlib.util.find_spec(name) is None]
-    if missing:
-        raise DaskUnavailable(
-            f"--executor dask needs the optional packages dask and distributed ({', '.join(missing)} not "
-            f"installed); install them with: {INSTALL_HINT}"
-        )
-
-
-def call_here(fn: Callable, *args) -> Future:
-    """``fn(*args)`` in this process, as a finished future (its exception kept like a worker's)."""
-    future: Future = Future()
-    try:
-        future.set_result(fn(*args))
-    except Exception as exc:  # noqa: BLE001 - delivered to the caller through the future
-        future.set_exception(exc)
-    return future
-
-
-class Backend:
-    """The interface; ``window`` is how many tasks to keep queued (about two per worker)."""
-
-    name = "local"
-    scheduler: str | None = None
-    window = 1
-    settles_in_parent = False
-    """Whether this process settles the first case itself while the workers start."""
-    baseline_in_parent = False
-    """Whether it then runs that case's baseline too (the workers must not run dry meanwhile:
-    tasks queued ahead of them, ``window`` > workers)."""
-
-    def submit(self, fn: Callable, *args, label: str = "") -> Future: ...
-
-    def wait_first(self, futures: set) -> tuple[set, set]: ...
-
-    def workers_started(self) -> bool:
-        """False if the workers died while starting (e.g. importing the main script failed)."""
-        return True
-
-    def cancel(self) -> None: ...
-
-    def close(self) -> None: ...
 
 
 class InProcess(Backend):
@@ -170,18 +112,3 @@ def _worker_context(work_module: str):
     # used when the fork server starts (once per process; later pools reuse it)
     context.set_forkserver_preload(["__main__", "tramwear_cli.study.tasks", work_module])
     return context
-
-
-def make_backend(executor: str, jobs: int, work_module: str, warm_case: dict | None,
-                 scheduler: str | None = None) -> Backend:
-    if jobs < 1:
-        raise ValueError(f"jobs must be at least 1, got {jobs}")
-    if executor == "dask":
-        from tramwear_cli.study.dask_backend import DaskBackend
-
-        return DaskBackend(jobs, work_module, warm_case, scheduler)
-    if executor != "local":
-        raise ValueError(f"executor must be one of {', '.join(EXECUTORS)}, got {executor!r}")
-    if jobs == 1:
-        return InProcess(work_module, warm_case)
-    return LocalPool(jobs, work_module, warm_case)

@@ -13,7 +13,7 @@ import numpy as np
 from tramwear_cli.profiles.regions import region_below
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.setup import WHEEL_NAMES, KernelInputs
-from tramwear_cli.simulation.work_unit import SettledState
+from tramwear_cli.units.state import SettledState
 
 
 def patch_table(inputs: KernelInputs, settled: SettledState) -> list[dict]:

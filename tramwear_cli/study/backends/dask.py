@@ -19,7 +19,7 @@ import threading
 import uuid
 from typing import Callable
 
-from tramwear_cli.study.backends import Backend, DaskUnavailable, check_dask
+from tramwear_cli.study.backends.base import Backend, DaskUnavailable, check_dask
 from tramwear_cli.study.tasks import WORKER_ENV, warm_up
 
 CONNECT_TIMEOUT_S = 20

@@ -1,6 +1,6 @@
 """``solver.method: linear``: the unit rows and E(f) curves from one linearisation per case.
 
-A linear case settles as the time-domain one does (``simulation.work_unit.settle_case``,
+A linear case settles as the time-domain one does (``units.settle.settle_case``,
 without the baseline run), linearises once at the settled state (``linear.jacobian``) and
 keeps the Jacobians and the fine E(f) curve of each excited wheel in its settled-state file.
 Each unit then takes milliseconds: the harmonic response at the order's frequency, written

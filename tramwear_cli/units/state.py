@@ -1,0 +1,59 @@
+"""The settled curving state of a case and its file.
+
+``SettledState`` is what settling a case gives (``units.settle``): the steady curving state,
+its contact patches, the in-curve modes, for ``solver.method: linear`` the linearisation
+(``units.linear``) and, once ``run_baseline`` has run, the no-OOR baseline over the
+recording window. ``save`` and ``load`` are its file in the result store
+(``settled/<case id>.npz``; ``DIR/settled.npz`` of ``tramwear evolve``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+
+@dataclass(eq=False)
+class SettledState:
+    """Steady curving state of one case and its no-OOR baseline over the recording window
+    (``baseline_wear`` and ``baseline_stats`` are None until ``run_baseline`` has run)."""
+
+    case_id: str
+    q: np.ndarray
+    v: np.ndarray
+    baseline_wear: np.ndarray | None   # (4, n_bins) wear per revolution (m)
+    baseline_stats: np.ndarray | None  # (4, S_SIZE)
+    patches: np.ndarray            # (4, MAX_PATCHES, K_SIZE) contact of the settled state
+    n_patches: np.ndarray          # (4,)
+    residual_rate: float           # largest |rate| of a bounded coordinate at the end of settling
+    wall_time_s: float
+    mode_frequency_hz: np.ndarray = field(default_factory=lambda: np.zeros(0))  # in-curve modes
+    mode_growth_1ps: np.ndarray = field(default_factory=lambda: np.zeros(0))    # (linear.modes)
+    linear: dict = field(default_factory=dict)   # solver.method linear: ``units.linear.case_arrays``
+    info: dict = field(default_factory=dict)
+
+    def save(self, path: Path) -> None:
+        if self.baseline_wear is None:
+            raise ValueError(f"settled state of case {self.case_id}: no baseline yet (run_baseline)")
+        path = Path(path)
+        tmp = path.with_name(path.name + ".tmp.npz")
+        np.savez(tmp, case_id=np.array(self.case_id), q=self.q, v=self.v,
+                 baseline_wear=self.baseline_wear, baseline_stats=self.baseline_stats,
+                 patches=self.patches, n_patches=self.n_patches,
+                 residual_rate=np.array(self.residual_rate), wall_time_s=np.array(self.wall_time_s),
+                 mode_frequency_hz=self.mode_frequency_hz, mode_growth_1ps=self.mode_growth_1ps,
+                 **{f"linear.{k}": a for k, a in self.linear.items()})
+        tmp.replace(path)
+
+    @classmethod
+    def load(cls, path: Path) -> "SettledState":
+        with np.load(Path(path)) as d:
+            return cls(case_id=str(d["case_id"]), q=d["q"], v=d["v"],
+                       baseline_wear=d["baseline_wear"], baseline_stats=d["baseline_stats"],
+                       patches=d["patches"], n_patches=d["n_patches"],
+                       residual_rate=float(d["residual_rate"]), wall_time_s=float(d["wall_time_s"]),
+                       mode_frequency_hz=d["mode_frequency_hz"] if "mode_frequency_hz" in d else np.zeros(0),
+                       mode_growth_1ps=d["mode_growth_1ps"] if "mode_growth_1ps" in d else np.zeros(0),
+                       linear={k[7:]: d[k] for k in d.files if k.startswith("linear.")})
