@@ -12,9 +12,9 @@ import pytest
 
 from tramwear_cli.etc import fourier_coefficient
 from tramwear_cli.evolve.loop import evolve, initial_coefficients
+from tramwear_cli.evolve.simulate import spectrum_simulator
 from tramwear_cli.excitation.oor import OorSpectrum
 from tramwear_cli.scenario import load_scenario
-from tramwear_cli.evolve.simulate import spectrum_simulator
 from tramwear_cli.units.recipes import oor_wear, spectrum_run
 from tramwear_cli.units.settle import settle_case
 

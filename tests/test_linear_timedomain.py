@@ -12,12 +12,12 @@
 import numpy as np
 import pytest
 
-import tramwear_cli.linear.jacobian as J
 from tramwear_cli.etc import evolution_tendency, harmonic_deviation
+import tramwear_cli.linear.jacobian as J
 from tramwear_cli.linear.response import harmonic_response, tendency_curve
+from tramwear_cli.linear.stability import step_matrix
 from tramwear_cli.scenario import load_scenario
 from tramwear_cli.simulation.runs import run
-from tramwear_cli.linear.stability import step_matrix
 from tramwear_cli.simulation.setup import kernel_inputs
 from tramwear_cli.units.recipes import oor_wear
 from tramwear_cli.units.settle import settle_case

@@ -12,9 +12,9 @@ import math
 import numpy as np
 import pytest
 
+from tramwear_cli.contact.damping import NORMAL_CONTACT_DAMPING_NSPM
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.bundles import excitation
-from tramwear_cli.contact.damping import NORMAL_CONTACT_DAMPING_NSPM
 
 from helpers.wheel_on_rail import DROP_M, straight_inputs, wheel_contact
 

@@ -4,8 +4,8 @@ limits of the scheme, and the case check of settle_case."""
 import numpy as np
 import pytest
 
-from tramwear_cli.scenario import load_scenario
 from tramwear_cli.linear.stability import is_stable, spectral_radius, stability_limit, step_matrix
+from tramwear_cli.scenario import load_scenario
 from tramwear_cli.units.settle import SimulationFailure, settle_case
 
 

@@ -15,9 +15,9 @@ from tramwear_cli.scenario import ScenarioError, load_scenario
 from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.setup import kernel_inputs, structure_of
+from tramwear_cli.simulation.vehicle_case import model_from_case
 from tramwear_cli.track.elastic import rail_dofs, rail_labels, with_rail_masses
 from tramwear_cli.track.support import EMBEDDED_TRACK, BeamOnFoundation, support_of
-from tramwear_cli.simulation.vehicle_case import model_from_case
 from tramwear_cli.wheels import WHEELS
 
 ELASTIC = {"support": "elastic"}

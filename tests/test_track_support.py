@@ -15,15 +15,15 @@ import numpy as np
 import pytest
 import scipy.integrate
 
+from tramwear_cli.contact.damping import NORMAL_CONTACT_DAMPING_NSPM
 from tramwear_cli.linear.modes import in_curve_modes
 from tramwear_cli.scenario import ScenarioError, load_scenario
 from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.simulation.setup import kernel_inputs
+from tramwear_cli.simulation.vehicle_case import model_from_case
 from tramwear_cli.track.elastic import rail_dofs, support_chain, with_rail_masses
-from tramwear_cli.contact.damping import NORMAL_CONTACT_DAMPING_NSPM
 from tramwear_cli.track.support import damping_ratio, support_of
 from tramwear_cli.vehicle import DEFAULT_PARAMETERS as P
-from tramwear_cli.simulation.vehicle_case import model_from_case
 from tramwear_cli.vehicle import build_vehicle_model, default_contact_stiffness
 from tramwear_cli.wheels import WHEELS
 

@@ -25,8 +25,8 @@ import scipy.linalg
 
 from tramwear_cli.contact.damping import NORMAL_CONTACT_DAMPING_NSPM
 from tramwear_cli.contact.hertz import hertz_from_force_kernel
-from tramwear_cli.vehicle.model import VehicleModel
 from tramwear_cli.materials import STEEL_POISSON, STEEL_SHEAR_MODULUS_PA, STEEL_YOUNG_MODULUS_PA, contact_modulus
+from tramwear_cli.vehicle.model import VehicleModel
 
 RAIL_CROWN_RADIUS_M = 0.300
 """Transverse radius of the rail head crown used for the linearised contact (docs/tram_data.md T18)."""
