@@ -29,7 +29,7 @@ from tramwear_cli.units.state import SettledState
 
 
 def recording_run(inputs: KernelInputs, q, v, oor_amp=None, oor_order=None,
-                   transient: float | None = None, harmonics=None) -> RunOutput:
+                  transient: float | None = None, harmonics=None) -> RunOutput:
     """Transient (with the OOR ramped in over the first half of ``solver.transient_s``),
     then the recording window. ``oor_amp``, ``oor_order``: (4,) amplitude (m) and order of
     the OOR of each wheel; ``harmonics``: (amplitudes, orders, phases), each (4, m), of an
@@ -58,7 +58,7 @@ def oor_wear(case: CaseModel | dict, settled: SettledState, amplitudes_m, orders
     baseline's own window is the same in every case (no OOR, a steady state)."""
     inputs = kernel_inputs(case)
     out = recording_run(inputs, settled.q, settled.v, np.asarray(amplitudes_m, dtype=float),
-                         np.asarray(orders, dtype=float), transient)
+                        np.asarray(orders, dtype=float), transient)
     return out.wear_per_revolution() - settled.baseline_wear, out
 
 
