@@ -35,7 +35,8 @@ from tramwear_cli.simulation import kernel as K
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.bundles import excitation
 from tramwear_cli.simulation.runs import run
-from tramwear_cli.simulation.work_unit import kernel_inputs, settle_case
+from tramwear_cli.simulation.setup import kernel_inputs
+from tramwear_cli.units.settle import settle_case
 from tramwear_cli.wear.kth import patch_wear_params_kernel
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -15,9 +15,9 @@ from tramwear_cli.scenario import ScenarioError, load_scenario
 from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.setup import kernel_inputs, structure_of
+from tramwear_cli.simulation.vehicle_case import model_from_case
 from tramwear_cli.track.elastic import rail_dofs, rail_labels, with_rail_masses
 from tramwear_cli.track.support import EMBEDDED_TRACK, BeamOnFoundation, support_of
-from tramwear_cli.vehicle import model_from_case
 from tramwear_cli.wheels import WHEELS
 
 ELASTIC = {"support": "elastic"}
@@ -126,7 +126,7 @@ def test_settled_rail_deflection_is_load_over_stiffness(track):
     rail): the stated k with dashpots, the chain's k₀ with the hysteretic support (its Maxwell
     arms carry no static load)."""
     from tramwear_cli.simulation.steady import accelerations
-    from tramwear_cli.simulation.work_unit import steady_curving_state
+    from tramwear_cli.units.settle import steady_curving_state
     from tramwear_cli.track.elastic import support_chain
     from tramwear_cli.vehicle import DEFAULT_PARAMETERS as P
 
