@@ -151,7 +151,6 @@ def main() -> None:
     inputs = kernel_inputs(case)
     settled = settle_case(case, baseline=False)
     st, pm, tables, ws = inputs.structure, inputs.params, inputs.tables, inputs.workspace
-    par = pm.par
     amp = np.zeros(4)
     amp[0] = 1e-6
     order = np.full(4, float(args.order))
@@ -175,7 +174,7 @@ def main() -> None:
         side = st.side[w]
         u = side * (disp[1] - st.rail_dy[w] - rail[0])
         roll, yaw = side * disp[3], side * (disp[5] - st.rail_dpsi[w])
-        beta = par[L.P_SPIN_RATE] * 0.0 + disp[4] - ex.spin_row0[w]
+        beta = disp[4] - ex.spin_row0[w]   # at t = 0
         row(f"{name}: contact search", _time(_loop_search, w, u, disp[2] - rail[1], roll, yaw, tables, ws, repeat=r))
         for j, wear in enumerate((False, True)):
             us = _time(_loop_contact, w, disp, vel, beta, st, ex, pm, tables, wear, ws, repeat=r)
@@ -184,14 +183,14 @@ def main() -> None:
         n_patches = K.wheel_contact_kernel(w, disp, vel, beta, 1.0, st, ex, pm, tables, True, ws)
         for k in range(n_patches):
             rec = ws.patches[w, k].copy()
-            fs = _time(_loop_fastsim, rec[L.K_A], rec[L.K_B], rec[L.K_NORMAL], par[L.P_SHEAR_MOD], par[L.P_POISSON],
-                       par[L.P_MU0], par[L.P_FRIC_A], par[L.P_FRIC_B], par[L.P_SPEED], rec[L.K_XI_X], rec[L.K_XI_Y],
+            fs = _time(_loop_fastsim, rec[L.K_A], rec[L.K_B], rec[L.K_NORMAL], pm.shear_modulus, pm.poisson,
+                       pm.mu0, pm.fric_A, pm.fric_B, pm.speed, rec[L.K_XI_X], rec[L.K_XI_Y],
                        rec[L.K_PHI], pm.nx, pm.ny, ws, repeat=r)
             label = f"{name}: patch {k} ({math.degrees(rec[L.K_DELTA]):.0f} deg, {rec[L.K_NORMAL] / 1e3:.1f} kN)"
             row(f"{label} FASTSIM {pm.nx}x{pm.ny}", fs)
-            if abs(rec[L.K_DELTA]) <= par[L.P_TREAD_MAX_ANGLE]:
+            if abs(rec[L.K_DELTA]) <= pm.running_max_angle:
                 p_peak = 2.0 * rec[L.K_NORMAL] / (math.pi * rec[L.K_A] * rec[L.K_B])
-                row(f"{label} wear quadrature", _time(_loop_wear, pm.nx, pm.ny, par[L.P_SPEED], par[L.P_HARDNESS],
+                row(f"{label} wear quadrature", _time(_loop_wear, pm.nx, pm.ny, pm.speed, pm.hardness,
                                                        p_peak, pm.wear, ws, repeat=r))
     dt = inputs.dt
     step = [_time(_loop_step, q.copy(), v.copy(), 0.0, dt, st, ex, pm, tables, wear, ws, repeat=r)

@@ -62,10 +62,7 @@ def _fake_evaluate(inputs, q, v, beta=None, oor_amp=None, oor_order=None):
 @pytest.fixture
 def lin(monkeypatch):
     monkeypatch.setattr(J, "evaluate", _fake_evaluate)
-    par = np.zeros(L.P_SIZE)
-    par[L.P_SPIN_RATE] = RATE
-    par[L.P_R0] = RADIUS
-    inputs = SimpleNamespace(par=par, spin_row=np.zeros((4, 1)), model=SimpleNamespace(dof_labels=("body.z",)),
+    inputs = SimpleNamespace(params=SimpleNamespace(spin_rate=RATE, r0=RADIUS), spin_row=np.zeros((4, 1)), model=SimpleNamespace(dof_labels=("body.z",)),
                              structure=SimpleNamespace(rim_map=np.zeros((4, 6, 1))))
     return J.linearise_state(inputs, np.zeros(1), np.zeros(1))
 

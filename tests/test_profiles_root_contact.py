@@ -132,4 +132,4 @@ def test_simulation_applies_the_rule():
     from tramwear_cli.simulation.setup import kernel_inputs
 
     inputs = kernel_inputs(load_scenario("scenarios/r60.yaml").cases()[0].to_dict())
-    assert math.degrees(inputs.par[L.P_TREAD_MAX_ANGLE]) == pytest.approx(65.0, abs=1e-6)
+    assert math.degrees(inputs.params.running_max_angle) == pytest.approx(65.0, abs=1e-6)

@@ -78,7 +78,7 @@ def test_passing_radius_deviation_damps_with_its_rate(straight):
     with_oor = _patch(straight, np.zeros(6), ex=ex, beta=beta)
     beta_c = beta + with_oor[L.K_X_LEAD] / with_oor[L.K_RADIUS]
     cd = math.cos(rest[L.K_DELTA])
-    spin = straight.par[L.P_SPIN_RATE]
+    spin = straight.params.spin_rate
     hertz_change = 1.5 * rest[L.K_NORMAL] / rest[L.K_PENETRATION] * amp * math.cos(order * beta_c) * cd
     damping_change = -NORMAL_CONTACT_DAMPING_NSPM * amp * order * spin * math.sin(order * beta_c) * cd
     change = with_oor[L.K_NORMAL] - rest[L.K_NORMAL]

@@ -40,13 +40,13 @@ def _contact(inputs, disp, vel, w=0):
 
 
 def test_straight_case_is_the_left_wheel(straight):
-    assert straight.structure.side[0] == 1.0 and straight.par[L.P_YAW_RATE] == 0.0
+    assert straight.structure.side[0] == 1.0 and straight.params.yaw_rate == 0.0
 
 
 def test_lateral_offset_gives_the_rolling_radius_creepage(straight):
     """Wheel shifted sideways, turning at V/r0: it rolls on radius r, so its contact point
     moves back at V r/r0 and xi_x = (r0 - r)/r0; no lateral creepage (no yaw, no motion)."""
-    r0 = straight.par[L.P_R0]
+    r0 = straight.params.r0
     for y in (0.0, 2e-3, -1e-3):
         patches, _ = _contact(straight, [0, y, -DROP_M, 0, 0, 0], np.zeros(6))
         assert len(patches) == 1
@@ -59,7 +59,7 @@ def test_spin_from_the_contact_angle(straight):
     """Spin creepage of a wheel turning at V/r0 about its axle: the component of the angular
     velocity along the normal n = (0, -sin d, cos d) (left wheel) over V, -sin(d)/r0; on the
     1:20 tread d is close to atan(1/20)."""
-    r0 = straight.par[L.P_R0]
+    r0 = straight.params.r0
     patches, _ = _contact(straight, [0, 0, -DROP_M, 0, 0, 0], np.zeros(6))
     d = patches[0, L.K_DELTA]
     assert abs(d - math.atan(1 / 20)) < 0.02
@@ -81,8 +81,8 @@ def test_pure_roll_tilts_the_spin_axis_and_its_rate_moves_the_contact(straight):
     (-sin d cos phi_r + cos d sin phi_r)/r0 to first order in phi_r; a roll rate w_x about the
     rim centre moves the contact point (r below it) laterally at w_x r: xi_y = w_x r cos d / V
     plus its vertical part along y_c (r0 sin d w_x rcy / V, small)."""
-    r0 = straight.par[L.P_R0]
-    V = straight.par[L.P_SPEED]
+    r0 = straight.params.r0
+    V = straight.params.speed
     roll = 5e-3
     patches, _ = _contact(straight, [0, 0, -DROP_M, roll, 0, 0], np.zeros(6))
     d = patches[0, L.K_DELTA]
@@ -149,7 +149,7 @@ def test_lifted_vehicle_loses_contact(r60):
     q = q.copy()
     for label in ("carbody.z", "frame.z", "front_bridge.z", "rear_bridge.z"):
         q[inputs.model.dof_index(label)] += 0.05
-    limit = int(inputs.par[L.P_LOSS_TIME] / inputs.dt) + 1
+    limit = int(inputs.params.loss_time / inputs.dt) + 1
     out = run(inputs, q, np.zeros_like(q), limit + 50)
     assert out.status == L.STATUS_LOSS_OF_CONTACT and out.steps == limit + 1
 
@@ -173,10 +173,7 @@ def test_wheel_climb_at_the_nadal_limit(r60):
     yq = max(_y_over_q(inputs, out.patches, out.n_patches, w) for w in range(4))
     assert yq > 0.1
     for limit, status in ((0.5 * yq, L.STATUS_WHEEL_CLIMB), (2.0 * yq, L.STATUS_OK)):
-        par = inputs.par.copy()
-        par[L.P_CLIMB_DISTANCE] = 1e-9
-        par[L.P_NADAL] = limit
-        changed = dataclasses.replace(inputs, params=inputs.params._replace(par=par))
+        changed = dataclasses.replace(inputs, params=inputs.params._replace(climb_distance=1e-9, nadal_limit=limit))
         assert run(changed, q, np.zeros_like(q), 1).status == status
 
 

@@ -26,10 +26,9 @@ def _free_flight_inputs(with_gyroscopic: bool):
     model = inputs.model
     Minv = np.linalg.inv(model.M)
     C = model.damping_parts["gyroscopic"] if with_gyroscopic else np.zeros_like(model.C)
-    par = inputs.par.copy()
-    par[L.P_LOSS_TIME] = 1.0e9  # the lifted vehicle has no contact on purpose
     structure = inputs.structure.with_matrices(a0=np.zeros(model.n_dof), AC=np.ascontiguousarray(Minv @ C))
-    return dataclasses.replace(inputs, structure=structure, params=inputs.params._replace(par=par))
+    # the lifted vehicle has no contact on purpose
+    return dataclasses.replace(inputs, structure=structure, params=inputs.params._replace(loss_time=1.0e9))
 
 
 def _lifted_state(model, rng):

@@ -136,7 +136,7 @@ def contact_gains(inputs: KernelInputs) -> np.ndarray:
     at the wheel times r0); the body coordinates act through the springs only (gain 0)."""
     rim_map = inputs.structure.rim_map                     # (4, 6, n)
     translation = np.abs(rim_map[:, :3, :]).max(axis=(0, 1))
-    rotation = np.abs(rim_map[:, [3, 5], :]).max(axis=(0, 1)) * float(inputs.par[L.P_R0])
+    rotation = np.abs(rim_map[:, [3, 5], :]).max(axis=(0, 1)) * float(inputs.params.r0)
     return np.maximum(translation, rotation)
 
 
@@ -187,7 +187,7 @@ def linearise_state(inputs: KernelInputs, q0: np.ndarray, v0: np.ndarray, *,
 
     patch_wheel = np.array([w for w, _ in layout], dtype=int)
     patch_phase = np.array([patches0[w, k, L.K_X_LEAD] / patches0[w, k, L.K_RADIUS] for w, k in layout])
-    rolling_rate = np.asarray(inputs.par[L.P_SPIN_RATE] + inputs.spin_row @ v0, dtype=float)
+    rolling_rate = np.asarray(inputs.params.spin_rate + inputs.spin_row @ v0, dtype=float)
     P = len(layout)
     J, J_rate = np.zeros((n, P)), np.zeros((n, P))
     G, G_rate = np.zeros((m, P)), np.zeros((m, P))

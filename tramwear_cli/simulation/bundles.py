@@ -7,8 +7,7 @@ argument threaded through every kernel.
 - ``Structure``: the linear structure, the wheel geometry and the rail masses of an
   elastic track (per case).
 - ``contact.search.ContactTables``: the wheel and rail profile tables, passed whole.
-- ``Params``: the packed scalar parameters ``par`` (``layout.P_*``), the wear map and the
-  FASTSIM grid (per case).
+- ``Params``: the scalar parameters by name, the wear map and the FASTSIM grids (per case).
 - ``Excitation``: what drives a run besides the structure: the wheels' out-of-roundness,
   its ramp, the reference of the rolling angles and the extra damping of the relaxation
   (per run).
@@ -85,7 +84,27 @@ def sparse_patterns(AK: np.ndarray, AC: np.ndarray, rim_map: np.ndarray, Bw: np.
 
 
 class Params(NamedTuple):
-    par: np.ndarray         # (P_SIZE,) scalar parameters, slots ``layout.P_*``
+    """The case's scalar inputs by name (SI), the wear map and the FASTSIM grids."""
+
+    speed: float            # V, m/s
+    yaw_rate: float         # Omega = V/R, rad/s (0 on straight track)
+    spin_rate: float        # Omega_s = V/r0, rad/s
+    r0: float               # nominal rolling radius, m
+    shear_modulus: float    # G, Pa
+    poisson: float          # nu
+    e_star: float           # E* = E/(2(1-nu^2)), Pa (Hertz, two equal steel bodies)
+    mu0: float              # static friction coefficient
+    fric_A: float           # Polach A = mu_inf/mu0
+    fric_B: float           # Polach B, s/m
+    polach_kA: float        # Polach reduction factor in adhesion
+    polach_kS: float        # Polach reduction factor in slip
+    friction_method: int    # layout.FASTSIM_FORCES | layout.POLACH_FORCES
+    hardness: float         # wheel hardness H, Pa
+    dt: float               # time step, s
+    nadal_limit: float      # Nadal Y/Q limit of the flange
+    climb_distance: float   # running distance over which Y/Q is averaged for the climb check, m
+    loss_time: float        # time without any contact at a wheel that ends the run, s
+    running_max_angle: float  # largest contact angle of the running surface (tread + root), rad
     wear: np.ndarray        # KTH wear map (``wear.kth.WearMap.as_array``)
     nx: int                 # FASTSIM elements along the rolling direction, for the wear
     ny: int                 # and across (``solver.fastsim_grid``)

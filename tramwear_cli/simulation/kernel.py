@@ -40,12 +40,9 @@ from tramwear_cli.contact.polach import fastsim_flex_factor_kernel, polach_kerne
 from tramwear_cli.simulation.layout import (
     K_A, K_B, K_DELTA, K_FX, K_FY, K_MZ, K_NORMAL, K_PENETRATION, K_PHI, K_PRESSURE,
     K_RADIUS, K_S_RAIL, K_S_WHEEL, K_SIZE, K_WEAR_DEPTH, K_X_LEAD, K_X_WEAR, K_XI_X, K_XI_Y,
-    P_CLIMB_DISTANCE, P_DT, P_E_STAR, P_FRIC_A, P_FRIC_B, P_HARDNESS, P_KA, P_KS,
-    P_LOSS_TIME, P_METHOD, P_MU0, P_NADAL, P_POISSON, P_SHEAR_MOD, P_SPEED,
-    P_SPIN_RATE, P_TREAD_MAX_ANGLE, P_YAW_RATE,
     S_COUNT, S_N_MAX, S_N_MIN, S_N_SUM, S_PATCH_MAX, S_PATCH_SUM, S_PHI_SUM, S_RADIUS_SUM,
     S_XI_X_SUM, S_XI_Y_SUM,
-    STATUS_LOSS_OF_CONTACT, STATUS_NAN, STATUS_OK, STATUS_RUNAWAY, STATUS_WHEEL_CLIMB,
+    STATUS_LOSS_OF_CONTACT, STATUS_NAN, STATUS_OK, STATUS_RUNAWAY, STATUS_WHEEL_CLIMB, FASTSIM_FORCES,
 )
 from tramwear_cli.wear.circumferential import accumulate_arc_kernel
 from tramwear_cli.wear.kth import patch_wear_params_kernel
@@ -151,7 +148,6 @@ def wheel_contact_kernel(w, disp, vel, beta, ramp, st, ex, pm, tables, with_wear
     x_c = x, y_c = (0, cos d, side·sin d), n = (0, -side·sin d, cos d), right-handed
     (docs/conventions.md §1–2, docs/references.md §2.1 signs).
     """
-    par = pm.par
     nx = pm.nx
     ny = pm.ny
     side = st.side[w]
@@ -160,15 +156,15 @@ def wheel_contact_kernel(w, disp, vel, beta, ramp, st, ex, pm, tables, with_wear
     patch = ws.patches[w]
     wrench = ws.wrench
     p, q, vs, slip, dx, xc = ws.p, ws.q, ws.vs, ws.slip, ws.dx, ws.xc
-    V = par[P_SPEED]
-    Om = par[P_YAW_RATE]
-    Ws = par[P_SPIN_RATE]
-    G = par[P_SHEAR_MOD]
-    nu = par[P_POISSON]
-    e_star = par[P_E_STAR]
-    mu0 = par[P_MU0]
-    fA = par[P_FRIC_A]
-    fB = par[P_FRIC_B]
+    V = pm.speed
+    Om = pm.yaw_rate
+    Ws = pm.spin_rate
+    G = pm.shear_modulus
+    nu = pm.poisson
+    e_star = pm.e_star
+    mu0 = pm.mu0
+    fA = pm.fric_A
+    fB = pm.fric_B
     for i in range(6):
         wrench[i] = 0.0
 
@@ -241,9 +237,9 @@ def wheel_contact_kernel(w, disp, vel, beta, ramp, st, ex, pm, tables, with_wear
 
         # Only the running surface (tread and flange root) carries the radius deviation;
         # flank wear thins the flange instead and is not evaluated (profiles/regions.py).
-        wear_here = with_wear and abs(delta) <= par[P_TREAD_MAX_ANGLE]
+        wear_here = with_wear and abs(delta) <= pm.running_max_angle
         c11, c22, c23, c33 = kalker_coefficients_kernel(a / b, nu)
-        if par[P_METHOD] == 0.0:
+        if pm.friction_method == FASTSIM_FORCES:
             fx, fy, mz = creep_fastsim(wear_here, pm, a, b, normal, G, c11, c22, c23, mu0, fA, fB, V,
                                        1.0, xi_x, xi_y, phi, ws)
         else:
@@ -252,10 +248,10 @@ def wheel_contact_kernel(w, disp, vel, beta, ramp, st, ex, pm, tables, with_wear
             # model needs (docs/design.md §4). Polach's friction uses the global slip velocity
             # (docs/references.md §4.1).
             mu = polach_global_mu_kernel(mu0, fA, fB, V, xi_x, xi_y)
-            fx, fy = polach_kernel(a, b, normal, G, c11, c22, c23, mu, par[P_KA], par[P_KS],
+            fx, fy = polach_kernel(a, b, normal, G, c11, c22, c23, mu, pm.polach_kA, pm.polach_kS,
                                    xi_x, xi_y, phi)
-            flex = fastsim_flex_factor_kernel(a, b, normal, G, c11, c22, mu, par[P_KA],
-                                              par[P_KS], xi_x, xi_y, phi)
+            flex = fastsim_flex_factor_kernel(a, b, normal, G, c11, c22, mu, pm.polach_kA,
+                                              pm.polach_kS, xi_x, xi_y, phi)
             fx_fs, fy_fs, mz = creep_fastsim(wear_here, pm, a, b, normal, G, c11, c22, c23, mu, 0.0,
                                              0.0, V, flex, xi_x, xi_y, phi, ws)
         depth = 0.0
@@ -265,7 +261,7 @@ def wheel_contact_kernel(w, disp, vel, beta, ramp, st, ex, pm, tables, with_wear
             # (Kalker 1982; docs/references.md §3.3), the pressure the wear map reads
             p_peak = 2.0 * normal / (math.pi * a * b)
             depth, x_wear, _ = patch_wear_params_kernel(p, vs, slip, dx, xc, nx, ny, V,
-                                                        par[P_HARDNESS], p_peak, pm.wear,
+                                                        pm.hardness, p_peak, pm.wear,
                                                         p[0:0])  # no per-strip output
             # A layer of normal depth d lowers the profile r(y) at its lateral band by
             # d / cos(delta): the radial measure in which the OOR enters (pen += dr cos delta).
@@ -388,7 +384,7 @@ def _accelerations(q, v, t, acc, st, ex, pm, tables, with_wear, ws):
     vel = ws.vel
     for w in range(4):
         rim_motion(st, w, q, v, disp, vel)
-        ws.beta[w] = pm.par[P_SPIN_RATE] * t + disp[4] - ex.spin_row0[w]
+        ws.beta[w] = pm.spin_rate * t + disp[4] - ex.spin_row0[w]
         _load_rail_state(q, v, st, ws, w)
         ws.n_patches[w] = wheel_contact_kernel(w, disp, vel, ws.beta[w], ramp, st, ex, pm, tables,
                                                with_wear, ws)
@@ -472,7 +468,7 @@ def failure_status(q, v, st, pm, ws, rec, loss_limit, climb_alpha):
             Q += pk[K_NORMAL] * math.cos(d) + st.side[w] * pk[K_FY] * math.sin(d)
         if Q > 0.0:
             rec.climb_state[w] += climb_alpha * (Y / Q - rec.climb_state[w])
-        if rec.climb_state[w] > pm.par[P_NADAL]:
+        if rec.climb_state[w] > pm.nadal_limit:
             status = STATUS_WHEEL_CLIMB
     return status
 
@@ -570,7 +566,7 @@ def record_step(ws, rec, target, block_pos, block_len, evaluated):
 @njit(cache=True, nogil=True)  # releases the GIL: other threads of the process (the pool's queue feeder) run meanwhile
 def integrate_kernel(q, v, t_start, n_steps, record_from_step, record_revolutions,
                      st, ex, pm, tables, ws, rec):
-    """Advance (q, v) in place by ``n_steps`` steps of ``pm.par[P_DT]`` from time ``t_start``
+    """Advance (q, v) in place by ``n_steps`` steps of ``pm.dt`` from time ``t_start``
     (bundles: ``simulation.bundles``; ``ws`` is reset first, ``rec`` accumulates).
 
     Recording (wear and contact statistics) starts at step ``record_from_step`` for every
@@ -590,12 +586,11 @@ def integrate_kernel(q, v, t_start, n_steps, record_from_step, record_revolution
     Returns (status, steps done). ``rec.last_patches``/``rec.last_n_patches`` hold the
     contact of the final state; ``rec.climb_state[w]`` the running Y/Q average.
     """
-    par = pm.par
-    dt = par[P_DT]
+    dt = pm.dt
     reset_workspace(ws)
-    loss_limit = int(par[P_LOSS_TIME] / dt) + 1
+    loss_limit = int(pm.loss_time / dt) + 1
     # Y/Q is averaged exponentially over the climb distance (EN 14363 uses 2 m).
-    climb_alpha = min(1.0, par[P_SPEED] * dt / par[P_CLIMB_DISTANCE])
+    climb_alpha = min(1.0, pm.speed * dt / pm.climb_distance)
     target = 2.0 * math.pi * record_revolutions
     block_len = max(1, pm.wear_every)
     evaluate_at = (block_len + 1) // 2 - 1   # position in the block whose step ends nearest its middle

@@ -1,30 +1,12 @@
 """Index constants shared by the simulation kernels and their Python wrappers.
 
-Numba kernels receive scalars packed in one float64 array (``par``) and write per-patch and
-per-wheel results into preallocated arrays; these constants name the slots.
+The kernels write per-patch and per-wheel results into preallocated arrays; these constants
+name the slots (the scalar inputs are named fields of ``bundles.Params``).
 """
 
-# --- scalar parameters (par[...]) -------------------------------------------------------
-P_SPEED = 0          # V, m/s
-P_YAW_RATE = 1       # Omega = V/R, rad/s (0 on straight track)
-P_SPIN_RATE = 2      # Omega_s = V/r0, rad/s
-P_R0 = 3             # nominal rolling radius, m
-P_SHEAR_MOD = 4      # G, Pa
-P_POISSON = 5        # nu
-P_E_STAR = 6         # E* = E/(2(1-nu^2)), Pa (Hertz, two equal steel bodies)
-P_MU0 = 7            # static friction coefficient
-P_FRIC_A = 8         # Polach A = mu_inf/mu0
-P_FRIC_B = 9         # Polach B, s/m
-P_KA = 10            # Polach reduction factor in adhesion
-P_KS = 11            # Polach reduction factor in slip
-P_METHOD = 12        # 0: FASTSIM forces, 1: Polach forces (FASTSIM only for wear)
-P_HARDNESS = 13      # wheel hardness H, Pa
-P_DT = 14            # time step, s
-P_NADAL = 15         # Nadal Y/Q limit of the flange
-P_CLIMB_DISTANCE = 16  # running distance over which Y/Q is averaged for the climb check, m
-P_LOSS_TIME = 17     # time without any contact at a wheel that ends the run, s
-P_TREAD_MAX_ANGLE = 18  # largest contact angle of the running surface (tread + root); steeper = flank, rad
-P_SIZE = 19
+# --- friction method (``bundles.Params.friction_method``) ---------------------------------
+FASTSIM_FORCES = 0   # FASTSIM's creep forces
+POLACH_FORCES = 1    # Polach's creep forces (FASTSIM only for the spin moment and the wear fields)
 
 # --- per-patch record (patch[w, k, ...]) ---------------------------------------------------
 K_NORMAL = 0         # normal force N, N

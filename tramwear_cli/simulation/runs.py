@@ -70,6 +70,5 @@ def recording_steps(inputs: KernelInputs, revolutions: int, margin: float = 0.06
     """Steps needed so that every wheel completes ``revolutions`` revolutions: the nominal
     revolution time 2π r0 / V plus a margin for wheels rolling on a larger radius (the
     slowest-turning wheel sets the length)."""
-    par = inputs.par
-    t_rev = 2.0 * math.pi / par[L.P_SPIN_RATE]
+    t_rev = 2.0 * math.pi / inputs.params.spin_rate
     return int(math.ceil(revolutions * t_rev * (1.0 + margin) / inputs.dt))

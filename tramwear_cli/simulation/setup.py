@@ -78,12 +78,8 @@ class KernelInputs:
     transient_s: float
 
     @property
-    def par(self) -> np.ndarray:
-        return self.params.par
-
-    @property
     def dt(self) -> float:
-        return float(self.params.par[L.P_DT])
+        return float(self.params.dt)
 
     @property
     def spin_row(self) -> np.ndarray:
@@ -136,37 +132,27 @@ def _kernel_inputs(track, operation, vehicle, contact, solver, params: TramParam
     nx, ny = (int(v) for v in solver.fastsim_grid)
     force_nx, force_ny = (nx, ny) if solver.force_grid is None else (int(v) for v in solver.force_grid)
 
-    par = np.zeros(L.P_SIZE)
-    par[L.P_SPEED] = speed
-    par[L.P_YAW_RATE] = model.yaw_rate
-    par[L.P_SPIN_RATE] = model.spin_rate
-    par[L.P_R0] = model.r0
-    par[L.P_SHEAR_MOD] = STEEL_SHEAR_MODULUS_PA
-    par[L.P_POISSON] = STEEL_POISSON
-    par[L.P_E_STAR] = STEEL_CONTACT_MODULUS_PA
-    par[L.P_MU0] = friction.mu0
-    par[L.P_FRIC_A] = friction.A
-    par[L.P_FRIC_B] = friction.B
-    if friction.method == "polach":
-        par[L.P_METHOD] = 1.0
-        par[L.P_KA] = friction.kA
-        par[L.P_KS] = friction.kS
-    par[L.P_HARDNESS] = DEFAULT_HARDNESS_PA
-    par[L.P_DT] = float(solver.time_step_s)
-    par[L.P_NADAL] = nadal_limit(FLANGE_ANGLE_RAD, friction.mu0)
-    par[L.P_CLIMB_DISTANCE] = CLIMB_DISTANCE_M
-    par[L.P_LOSS_TIME] = LOSS_OF_CONTACT_S
-    # Running surface (tread and flange root) up to 5° below the wheel's flank angle; flank
-    # wear is not laid on the circumference (profiles.regions, docs/contact.md §1.4).
-    par[L.P_TREAD_MAX_ANGLE] = running_surface_max_angle_rad(flank_angle_rad(wheel_profile))
+    polach = friction.method == "polach"
+    scalars = Params(
+        speed=float(speed), yaw_rate=float(model.yaw_rate), spin_rate=float(model.spin_rate), r0=float(model.r0),
+        shear_modulus=STEEL_SHEAR_MODULUS_PA, poisson=STEEL_POISSON, e_star=STEEL_CONTACT_MODULUS_PA,
+        mu0=float(friction.mu0), fric_A=float(friction.A), fric_B=float(friction.B),
+        polach_kA=float(friction.kA) if polach else 0.0, polach_kS=float(friction.kS) if polach else 0.0,
+        friction_method=L.POLACH_FORCES if polach else L.FASTSIM_FORCES,
+        hardness=float(DEFAULT_HARDNESS_PA), dt=float(solver.time_step_s),
+        nadal_limit=nadal_limit(FLANGE_ANGLE_RAD, friction.mu0), climb_distance=CLIMB_DISTANCE_M,
+        loss_time=LOSS_OF_CONTACT_S,
+        # Running surface (tread and flange root) up to 5° below the wheel's flank angle; flank
+        # wear is not laid on the circumference (profiles.regions, docs/contact.md §1.4).
+        running_max_angle=float(running_surface_max_angle_rad(flank_angle_rad(wheel_profile))),
+        wear=simulation_wear_map(contact).as_array(), nx=nx, ny=ny, force_nx=force_nx, force_ny=force_ny,
+        wear_every=wear_every_steps(solver.wear_sample_mm, speed, float(solver.time_step_s)))
 
     return KernelInputs(
         model=model,
         structure=structure_of(model, track.curve_radius_m),
         tables=tables,
-        params=Params(par=par, wear=simulation_wear_map(contact).as_array(), nx=nx, ny=ny,
-                      force_nx=force_nx, force_ny=force_ny,
-                      wear_every=wear_every_steps(solver.wear_sample_mm, speed, float(solver.time_step_s))),
+        params=scalars,
         workspace=new_workspace(model.n_dof, tables.w_dr.size, nx, ny),
         n_bins=int(solver.circumferential_bins),
         revolutions=int(solver.revolutions),

@@ -27,7 +27,7 @@ def patch_table(inputs: KernelInputs, settled: SettledState) -> list[dict]:
                 "y_wheel_mm": 1e3 * rec[L.K_S_WHEEL],
                 "y_rail_mm": 1e3 * rec[L.K_S_RAIL],
                 "contact_angle_deg": math.degrees(rec[L.K_DELTA]),
-                "region": region_below(rec[L.K_DELTA], inputs.par[L.P_TREAD_MAX_ANGLE]),
+                "region": region_below(rec[L.K_DELTA], inputs.params.running_max_angle),
                 "normal_force_n": rec[L.K_NORMAL],
                 "longitudinal_creepage": rec[L.K_XI_X],
                 "lateral_creepage": rec[L.K_XI_Y],

@@ -111,7 +111,7 @@ def linear_rows(lin: Linearisation, inputs: KernelInputs, case: CaseModel | dict
             wear = factor * np.real(resp.wear[w] * np.exp(1j * int(order) * beta))
             initial = harmonic_deviation(int(order), n_bins, amplitude) if w == w_exc else np.zeros(n_bins)
             row = {"excited_wheel": wheel, "order": int(order), "wheel": name, "status": "ok", "reason": "",
-                   "amplitude_m": amplitude, "speed_mps": float(inputs.par[L.P_SPEED]), "n_bins": n_bins,
+                   "amplitude_m": amplitude, "speed_mps": float(inputs.params.speed), "n_bins": n_bins,
                    "wear_m": wear.tolist(), "initial_m": initial.tolist()}
             row.update(_wheel_stats(lin, resp.Y, w, amplitude))
             row.update({"revolutions": math.nan, "time_step_s": inputs.dt, "settle_residual_rate": residual_rate,

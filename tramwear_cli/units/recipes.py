@@ -65,7 +65,7 @@ def oor_wear(case: CaseModel | dict, settled: SettledState, amplitudes_m, orders
 def transient_for(inputs: KernelInputs, settled: SettledState, wheel: int, order: float) -> float:
     """The transient (s) of a unit: ``solver.transient_s``, longer where a lightly damped
     in-curve mode lies near the excitation frequency θ Ω_w / 2π (``linear.transient``)."""
-    rate = inputs.par[L.P_SPIN_RATE] + float(inputs.spin_row[wheel] @ settled.v)
+    rate = inputs.params.spin_rate + float(inputs.spin_row[wheel] @ settled.v)
     f = order * rate / (2 * np.pi)
     return unit_transient_s(f, settled.mode_frequency_hz, settled.mode_growth_1ps,
                             inputs.transient_s, 0.5 * inputs.transient_s)
@@ -115,4 +115,4 @@ def unit_runs(case: CaseModel | dict, settled: SettledState, wheel: str, orders)
         out = recording_run(inputs, settled.q, settled.v, amp, np.full(4, float(order)), transient)
         runs.append(OrderRun(int(order), transient, time.perf_counter() - t0, out))
     return UnitRuns(wheel, runs, amplitude_m=float(case.excitation.amplitude_m),
-                    speed_mps=float(inputs.par[L.P_SPEED]), time_step_s=inputs.dt, n_bins=inputs.n_bins)
+                    speed_mps=float(inputs.params.speed), time_step_s=inputs.dt, n_bins=inputs.n_bins)

@@ -68,12 +68,11 @@ def static_estimate(inputs: KernelInputs) -> np.ndarray:
     model = inputs.model
     st = inputs.structure
     out = np.zeros((MAX_PATCHES, N_SEARCH_FIELDS))
-    par = inputs.par
     k_found = search_contact_kernel(*inputs.tables.kernel_args(), inputs.tables.r0,
                                     0.0, -1.0e-5, 0.0, 0.0, 0.0, out)
     if k_found < 1:
         raise SimulationFailure("no tread contact found for the centred wheel: check the wheel and rail profiles")
-    pen, _, _, _ = hertz_from_force_kernel(out[0, F_A], out[0, F_B], model.wheel_static_load, par[L.P_E_STAR])
+    pen, _, _, _ = hertz_from_force_kernel(out[0, F_A], out[0, F_B], model.wheel_static_load, inputs.params.e_star)
     k_vertical = model.wheel_static_load / pen
     K = model.K.copy()
     f = model.f_const.copy()
