@@ -12,12 +12,12 @@ from typing import List, Optional
 import typer
 
 from tramwear_cli.commands.common import add_command, user_error
-from tramwear_cli.scenario.values import WHEEL_NAMES
+from tramwear_cli.wheels import WHEELS
 
 
 def frf(
     file: Path = typer.Argument(..., help="Scenario YAML file.", show_default=False),
-    wheel: str = typer.Option("front_inner", "--wheel", help=f"Excited wheel: one of {', '.join(WHEEL_NAMES)}."),
+    wheel: str = typer.Option("front_inner", "--wheel", help=f"Excited wheel: one of {', '.join(WHEELS)}."),
     fmin: float = typer.Option(1.0, "--fmin", min=0.01, help="Lowest frequency (Hz)."),
     fmax: float = typer.Option(150.0, "--fmax", min=0.01, help="Highest frequency (Hz)."),
     df: float = typer.Option(0.1, "--df", min=1e-4, help="Frequency step (Hz)."),
@@ -37,8 +37,8 @@ def frf(
 
     from tramwear_cli.scenario import ScenarioError, load_scenario
 
-    if wheel not in WHEEL_NAMES:
-        user_error(f"--wheel: unknown wheel {wheel!r}; allowed: {', '.join(WHEEL_NAMES)}")
+    if wheel not in WHEELS:
+        user_error(f"--wheel: unknown wheel {wheel!r}; allowed: {', '.join(WHEELS)}")
     if fmax <= fmin:
         user_error(f"--fmax ({fmax:g} Hz) must be above --fmin ({fmin:g} Hz)")
     try:
@@ -64,7 +64,7 @@ def frf(
             typer.echo(f"case {case.case_id}: {exc}", err=True)
             failed += 1
             continue
-        table = frf_table(lin, WHEEL_NAMES.index(wheel), freqs, inputs)
+        table = frf_table(lin, WHEELS.index(wheel), freqs, inputs)
         table.insert(0, "case_id", case.case_id)
         path = folder / f"{case.case_id}-{wheel}.parquet"
         table.to_parquet(path, index=False)

@@ -17,7 +17,7 @@ import typer
 from tramwear_cli.commands.common import add_command
 from tramwear_cli.commands.run_cmds import EXIT_FAILED_UNITS, EXIT_INTERRUPTED, _fail
 from tramwear_cli.scenario.orders import format_orders
-from tramwear_cli.scenario.values import WHEEL_NAMES
+from tramwear_cli.wheels import WHEELS
 
 CONDITION_NOTE = ("E is the growth per revolution in this store's condition only; use --share for the "
                   "fraction of the route run in it. ")
@@ -41,7 +41,7 @@ def predict(
     store: Path = typer.Argument(..., help="Result store with the ETC units of the wheel.", show_default=False),
     oor: Path = typer.Option(..., "--oor", help="Measured OOR file: angle (deg), deviation (µm); or order, "
                                                 "amplitude (µm), phase (deg).", show_default=False),
-    wheel: str = typer.Option(..., "--wheel", help=f"The measured wheel: {', '.join(WHEEL_NAMES)}.",
+    wheel: str = typer.Option(..., "--wheel", help=f"The measured wheel: {', '.join(WHEELS)}.",
                               show_default=False),
     distance_km: float = typer.Option(1.0, "--distance-km", min=0.0, help="Distance to predict over (km)."),
     limit_um: Optional[float] = typer.Option(None, "--limit-um", help="Amplitude limit (µm): print the distance "
@@ -64,8 +64,8 @@ def predict(
     from tramwear_cli.study import aggregate
     from tramwear_cli.study.store import ResultStore, StoreError
 
-    if wheel not in WHEEL_NAMES:
-        raise _fail(f"--wheel {wheel}: unknown wheel; allowed: {', '.join(WHEEL_NAMES)}")
+    if wheel not in WHEELS:
+        raise _fail(f"--wheel {wheel}: unknown wheel; allowed: {', '.join(WHEELS)}")
     if not 0.0 < share <= 1.0:
         raise _fail(f"--share {share:g}: must be a fraction in (0, 1]")
     if limit_um is not None and not limit_um > 0.0:
@@ -236,8 +236,8 @@ def evolve(
     labels = {w: f"{scenario_file}: excitation.oor_file.{w}" for w in files}
     for text in oor:
         wheel, sep, name = text.partition("=")
-        if not sep or wheel not in WHEEL_NAMES or not name:
-            raise _fail(f"--oor {text}: expected WHEEL=FILE with WHEEL one of {', '.join(WHEEL_NAMES)}")
+        if not sep or wheel not in WHEELS or not name:
+            raise _fail(f"--oor {text}: expected WHEEL=FILE with WHEEL one of {', '.join(WHEELS)}")
         files[wheel] = Path(name).expanduser().resolve()
         labels[wheel] = f"--oor {text}"
     if not files:

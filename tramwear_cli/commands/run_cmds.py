@@ -16,7 +16,7 @@ import typer
 
 from tramwear_cli.commands.common import EXIT_USER_ERROR, help_text
 from tramwear_cli.scenario import ScenarioError, format_orders, load_scenario, parse_orders
-from tramwear_cli.scenario.values import WHEEL_NAMES
+from tramwear_cli.wheels import WHEELS
 from tramwear_cli.study.executor import DEFAULT_JOBS
 
 EXIT_FAILED_UNITS = 1
@@ -93,7 +93,7 @@ def run(
     orders: Optional[str] = typer.Option(None, "--orders", metavar="SPEC",
                                          help="Run only these orders, e.g. 1-12 or 1-5,9 (the study keeps its plan)."),
     wheels: Optional[str] = typer.Option(None, "--wheels", metavar="LIST",
-                                         help=f"Run only these excited wheels, comma-separated: {','.join(WHEEL_NAMES)}."),
+                                         help=f"Run only these excited wheels, comma-separated: {','.join(WHEELS)}."),
     set_: List[str] = typer.Option([], "--set", metavar="KEY=VALUE",
                                    help="Override a base key (validated like the file); setting a swept key pins it."),
     resume: bool = typer.Option(True, "--resume/--fresh",
@@ -131,10 +131,10 @@ def run(
     selected_wheels = None
     if wheels is not None:
         selected_wheels = [w.strip() for w in wheels.split(",") if w.strip()]
-        unknown = [w for w in selected_wheels if w not in WHEEL_NAMES]
+        unknown = [w for w in selected_wheels if w not in WHEELS]
         if unknown or not selected_wheels:
             raise _fail(f"--wheels {wheels}: unknown wheel {', '.join(unknown) or '(none given)'}; "
-                        f"allowed: {', '.join(WHEEL_NAMES)}")
+                        f"allowed: {', '.join(WHEELS)}")
     if scheduler is not None and executor != Executor.dask:
         raise _fail(f"--scheduler {scheduler}: only used with --executor dask")
     try:

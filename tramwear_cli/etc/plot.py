@@ -25,9 +25,6 @@ from tramwear_cli.etc.normalize import NORMALIZATIONS, normalize_frame
 from tramwear_cli.etc.peaks import PEAK_FRACTION, growth_peaks
 from tramwear_cli.wheels import WHEELS
 
-WHEEL_ORDER = WHEELS
-"""Wheel names and panel order (docs/conventions.md §1)."""
-
 # Okabe & Ito (2008) colour-blind-safe palette, black last.
 PALETTE = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000")
 
@@ -228,7 +225,7 @@ def plot_etc(frame: pd.DataFrame, *, curve_by: str | Sequence[str] | None = None
 
     if wheels is None:
         present = list(pd.unique(data["wheel"]))
-        wheels = [w for w in WHEEL_ORDER if w in present] + sorted(w for w in present if w not in WHEEL_ORDER)
+        wheels = [w for w in WHEELS if w in present] + sorted(w for w in present if w not in WHEELS)
     else:
         wheels = list(wheels)
         absent = [w for w in wheels if w not in set(data["wheel"])]

@@ -26,7 +26,7 @@ import pandas as pd
 
 from tramwear_cli.etc.tendency import fourier_coefficient
 from tramwear_cli.excitation.oor import OorSpectrum
-from tramwear_cli.scenario.values import WHEEL_NAMES
+from tramwear_cli.wheels import WHEELS
 
 EVOLUTION_COLUMNS = ("step", "distance_km", "wheel", "order", "amplitude_m", "phase_deg", "revolutions")
 """``revolutions``: the wheel's revolutions in that step (0 for step 0, the input OOR)."""
@@ -55,7 +55,7 @@ def initial_coefficients(spectra: dict[str, OorSpectrum], orders: Sequence[int])
     file or the file lacks the order)."""
     out = np.zeros((4, len(orders)), dtype=np.complex128)
     for name, spectrum in spectra.items():
-        w = WHEEL_NAMES.index(name)
+        w = WHEELS.index(name)
         coeff = dict(zip((int(o) for o in spectrum.orders), spectrum.coefficients()))
         out[w] = [coeff.get(int(o), 0.0) for o in orders]
     return out
@@ -91,7 +91,7 @@ def rows_of(step: int, distance_km: float, coefficients: np.ndarray, orders: Seq
             revolutions=(0.0, 0.0, 0.0, 0.0)) -> pd.DataFrame:
     """``evolution.parquet`` rows of one state: one per wheel and order."""
     rows = []
-    for w, name in enumerate(WHEEL_NAMES):
+    for w, name in enumerate(WHEELS):
         for j, order in enumerate(orders):
             c = coefficients[w, j]
             rows.append({"step": int(step), "distance_km": float(distance_km), "wheel": name, "order": int(order),
@@ -106,7 +106,7 @@ def coefficients_at(frame: pd.DataFrame, step: int, orders: Sequence[int]) -> np
     out = np.zeros((4, len(orders)), dtype=np.complex128)
     index = {int(o): j for j, o in enumerate(orders)}
     for r in rows.itertuples():
-        out[WHEEL_NAMES.index(r.wheel), index[int(r.order)]] = r.amplitude_m * np.exp(1j * math.radians(r.phase_deg))
+        out[WHEELS.index(r.wheel), index[int(r.order)]] = r.amplitude_m * np.exp(1j * math.radians(r.phase_deg))
     return out
 
 

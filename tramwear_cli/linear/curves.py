@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from tramwear_cli.wheels import WHEELS as _WHEELS
+from tramwear_cli.wheels import WHEELS
 
 CURVE_COLUMNS = ("case_id", "wheel", "order", "frequency_hz", "evolution_tendency")
 
@@ -18,7 +18,7 @@ def curves_from(arrays, case_id: str = "", prefix: str = "") -> pd.DataFrame:
     """Rows (case_id, wheel, order, frequency_hz, evolution_tendency) of the stored curves;
     ``arrays`` maps ``prefix + "curve_<wheel>_<column>"`` to arrays."""
     frames = []
-    for wheel in _WHEELS:
+    for wheel in WHEELS:
         key = f"{prefix}curve_{wheel}_frequency_hz"
         if key in arrays:
             frames.append(pd.DataFrame({

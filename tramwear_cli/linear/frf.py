@@ -15,7 +15,8 @@ import pandas as pd
 
 from tramwear_cli.linear.jacobian import PATCH_OUTPUTS, Linearisation
 from tramwear_cli.linear.response import harmonic_response
-from tramwear_cli.simulation.setup import WHEEL_NAMES, KernelInputs
+from tramwear_cli.simulation.setup import KernelInputs
+from tramwear_cli.wheels import WHEELS
 
 PER_UM = 1.0e-6
 FRF_OUTPUTS = ("normal_force_n", "creepage_x", "creepage_y", "spin_1pm", "wear_depth_m", "wear_angle_rad")
@@ -26,7 +27,7 @@ def patch_names(lin: Linearisation) -> list[str]:
     for p in range(lin.n_patches):
         w = int(lin.patch_wheel[p])
         k = int(np.sum(lin.patch_wheel[:p] == w))
-        names.append(f"{WHEEL_NAMES[w]}.patch{k}")
+        names.append(f"{WHEELS[w]}.patch{k}")
     return names
 
 

@@ -158,7 +158,7 @@ def _contact_motion(model: VehicleModel, v: np.ndarray) -> dict:
         return {}
     k = np.unravel_index(np.argmax(np.abs(rims[:, :3])), (4, 3))
     rims = rims * (np.abs(rims[k]) / rims[k]) / ref
-    from tramwear_cli.vehicle.model import WHEELS
+    from tramwear_cli.wheels import WHEELS
 
     out = {}
     for w, name in enumerate(WHEELS):

@@ -136,6 +136,11 @@ def _bisect(f, lo, hi, tol=1e-13, maxiter=200):
 # Wheel
 
 
+FLANK_ANGLE_DEG = 70.0
+"""Flank angle of the parametric wheels (docs/tram_data.md §12.2, assumption): the one source
+of the 70° that the report's region rule and the tests read."""
+
+
 @dataclass(frozen=True)
 class WheelShape:
     """Parametric tram wheel (docs/contact.md §1.2 gives every dimension's reason).
@@ -159,7 +164,7 @@ class WheelShape:
     root_radius: float = 0.018
     flange_thickness: float = 0.5 * (WHEELSET_GAUGE_M - BACK_TO_BACK_M)
     flange_height: float = 0.020
-    flange_angle_deg: float = 70.0
+    flange_angle_deg: float = FLANK_ANGLE_DEG
     width: float = 0.110
     back_face_s: float = 0.5 * BACK_TO_BACK_M - HALF_CONTACT_SPACING_M
     thickness_height: float = GAUGE_MEASURING_DEPTH_M

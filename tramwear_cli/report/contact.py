@@ -24,11 +24,12 @@ import math
 import numpy as np
 import pandas as pd
 
+from tramwear_cli.profiles.parametric import FLANK_ANGLE_DEG
 from tramwear_cli.profiles.regions import patch_region
-from tramwear_cli.scenario.values import WHEEL_NAMES
+from tramwear_cli.wheels import WHEELS
 from tramwear_cli.simulation import layout as L
 
-SHIPPED_FLANK_ANGLE_RAD = math.radians(70.0)
+SHIPPED_FLANK_ANGLE_RAD = math.radians(FLANK_ANGLE_DEG)  # the shipped (parametric) wheels'
 
 WHEEL_COLUMNS = ["case_id", "wheel", "patches_mean", "patches_max", "normal_force_mean_n",
                  "normal_force_min_n", "normal_force_max_n", "creepage_x_mean", "creepage_y_mean",
@@ -67,7 +68,7 @@ def wheel_statistics(rows: pd.DataFrame) -> pd.DataFrame:
                            else values.median())
         out.append(row)
     frame = pd.DataFrame(out, columns=WHEEL_COLUMNS)
-    rank = {w: i for i, w in enumerate(WHEEL_NAMES)}
+    rank = {w: i for i, w in enumerate(WHEELS)}
     return frame.sort_values("wheel", key=lambda s: s.map(rank), kind="stable").reset_index(drop=True)
 
 
@@ -83,7 +84,7 @@ def settled_patches(path, case_id: str) -> pd.DataFrame | None:
     except (FileNotFoundError, OSError, ValueError):
         return None
     out = []
-    for w, wheel in enumerate(WHEEL_NAMES[: patches.shape[0]]):
+    for w, wheel in enumerate(WHEELS[: patches.shape[0]]):
         for k in range(int(n_patches[w])):
             r = patches[w, k]
             out.append({
@@ -111,7 +112,7 @@ def baseline_wear_per_revolution(path) -> dict[str, float] | None:
             wear = np.asarray(data["baseline_wear"], dtype=float)
     except (FileNotFoundError, OSError, ValueError):
         return None
-    return {wheel: float(np.mean(wear[w])) for w, wheel in enumerate(WHEEL_NAMES[: wear.shape[0]])}
+    return {wheel: float(np.mean(wear[w])) for w, wheel in enumerate(WHEELS[: wear.shape[0]])}
 
 
 def wear_mm_per_1000_km(depth_per_revolution_m: float, rolling_radius_m: float) -> float:

@@ -15,7 +15,8 @@ from matplotlib.figure import Figure
 
 from tramwear_cli.etc import plot_etc
 from tramwear_cli.etc.labels import describe_cases
-from tramwear_cli.etc.plot import STYLE, WHEEL_ORDER
+from tramwear_cli.etc.plot import STYLE
+from tramwear_cli.wheels import WHEELS
 
 DPI = 300
 """Resolution of the PNGs (embedded and in figures/): what a printed page needs; a 7 in wide
@@ -37,7 +38,7 @@ def etc_figure(etc: pd.DataFrame, *, title: str, legend_title: str, cases: dict[
     the title names what the cases share (R, v, configuration, friction, ...) and the legend
     what differs (``tramwear_cli.etc.labels``); otherwise ``title`` and the ``label`` column."""
     ok = etc[etc["status"] == "ok"]
-    wheels = [w for w in WHEEL_ORDER if w in set(ok["wheel"])]
+    wheels = [w for w in WHEELS if w in set(ok["wheel"])]
     axes = None
     if len(wheels) > 2:  # two panels a row; plot_etc sizes a single row itself
         n_curves = ok.groupby(["scenario", "case_id"]).ngroups
@@ -71,7 +72,7 @@ def speed_heatmap_figure(etc: pd.DataFrame, *, title: str, mode_lines: Sequence[
     ok = etc[etc["status"] == "ok"].copy()
     scale = float(np.nanmax(np.abs(ok["evolution_tendency"].to_numpy(float)))) if len(ok) else 1.0
     scale = scale if scale > 0 else 1.0
-    wheels = [w for w in WHEEL_ORDER if w in set(etc["wheel"])]
+    wheels = [w for w in WHEELS if w in set(etc["wheel"])]
     orders = np.array(sorted(set(etc["order"])), dtype=float)
     speeds = np.array(sorted(set(np.round(etc["speed_mps"].to_numpy(float) * 3.6, 6))), dtype=float)
     fig = Figure(figsize=(max(6.5, 3.9 * len(wheels) + 0.8), 3.4 + 0.25 * math.ceil(len(mode_lines) / 2)),
@@ -144,7 +145,7 @@ def coupled_figure(coupled: pd.DataFrame, *, title: str, irw: pd.DataFrame | Non
     n = 0
     for row, name in zip(axes, sets):
         part = ok[ok["wheelset"] == name]
-        wheels = [w for w in WHEEL_ORDER if w in set(part["wheel"])]
+        wheels = [w for w in WHEELS if w in set(part["wheel"])]
         for ax, wheel in zip(row[:2], wheels):
             curve = part[part["wheel"] == wheel].sort_values("order")
             for column, label, colour, style in COUPLED_LINES:

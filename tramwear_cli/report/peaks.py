@@ -15,7 +15,7 @@ import pandas as pd
 
 from tramwear_cli.etc import PEAK_FRACTION, growth_peaks
 from tramwear_cli.report.modes import format_modes, modes_near, natural_modes
-from tramwear_cli.scenario.values import WHEEL_NAMES
+from tramwear_cli.wheels import WHEELS
 
 MAX_PEAKS = 5
 PEAK_RULE = f"E and prominence ≥ {100 * PEAK_FRACTION:g} % of the curve's max|E|"
@@ -38,7 +38,7 @@ def distinctive_peaks(etc: pd.DataFrame, cases: dict[str, dict] | None = None, *
     """
     out = []
     ok = etc[etc["status"] == "ok"] if "status" in etc.columns else etc
-    rank = {w: i for i, w in enumerate(WHEEL_NAMES)}
+    rank = {w: i for i, w in enumerate(WHEELS)}
     for (scenario, case_id, wheel), curve in ok.groupby(["scenario", "case_id", "wheel"], sort=False):
         curve = curve.sort_values("order")
         e = curve[value].to_numpy(float)

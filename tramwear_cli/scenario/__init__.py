@@ -13,7 +13,7 @@ from tramwear_cli.scenario.values import (
     FLEXIBILITIES,
     FRICTION_VARIANTS,
     RAIL_PROFILES,
-    WHEEL_NAMES,
+    WHEELS,
     WHEEL_PROFILES,
     WHEELSETS,
 )
@@ -27,7 +27,7 @@ __all__ = [
     "RAIL_PROFILES",
     "Scenario",
     "ScenarioError",
-    "WHEEL_NAMES",
+    "WHEELS",
     "WHEEL_PROFILES",
     "WHEELSETS",
     "format_orders",

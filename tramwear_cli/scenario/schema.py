@@ -17,7 +17,8 @@ from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Fie
 
 from tramwear_cli.choices import check_choice
 from tramwear_cli.scenario.orders import parse_orders
-from tramwear_cli.scenario.values import FLEXIBILITIES, FRICTION_VARIANTS, WHEEL_NAMES, WHEELSETS
+from tramwear_cli.scenario.values import FLEXIBILITIES, FRICTION_VARIANTS, WHEELSETS
+from tramwear_cli.wheels import WHEELS
 from tramwear_cli.track.speed import DEFAULT_LATERAL_ACCELERATION_MPS2, curving_speed_mps, kmh_to_mps
 from tramwear_cli.track.support import (EMBEDDED_POINT_LOSS_FACTOR, EMBEDDED_TRACK, MAX_HYSTERETIC_LOSS_FACTOR,
                                         SUPPORT_DAMPING_MODELS, SUPPORTS)
@@ -47,17 +48,17 @@ def _orders(value: object) -> list[int]:
 def _wheels(value: object) -> list[str]:
     names = [part.strip() for part in value.split(",")] if isinstance(value, str) else value
     if not isinstance(names, (list, tuple)) or not names:
-        raise ValueError(f"{value!r} is not a list of wheels; allowed: {', '.join(WHEEL_NAMES)}")
+        raise ValueError(f"{value!r} is not a list of wheels; allowed: {', '.join(WHEELS)}")
     for name in names:
-        check_choice(name, WHEEL_NAMES, "wheel ")
-    return [name for name in WHEEL_NAMES if name in names]  # canonical order, no duplicates
+        check_choice(name, WHEELS, "wheel ")
+    return [name for name in WHEELS if name in names]  # canonical order, no duplicates
 
 
 def _oor_files(value: dict[str, str]) -> dict[str, str]:
     for name in value:
-        if name not in WHEEL_NAMES:
-            raise ValueError(f"wheel {name!r} is not allowed; allowed: {', '.join(WHEEL_NAMES)}")
-    return {name: value[name] for name in WHEEL_NAMES if name in value}
+        if name not in WHEELS:
+            raise ValueError(f"wheel {name!r} is not allowed; allowed: {', '.join(WHEELS)}")
+    return {name: value[name] for name in WHEELS if name in value}
 
 
 Choice = lambda allowed: Annotated[str, AfterValidator(_one_of(allowed))]  # noqa: E731

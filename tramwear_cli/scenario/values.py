@@ -12,10 +12,8 @@ from tramwear_cli.contact.friction import FRICTION_VARIANTS as _FRICTION_PRESETS
 from tramwear_cli.profiles import RAIL_PROFILES as _RAIL_PROFILES
 from tramwear_cli.profiles import WHEEL_PROFILES as _WHEEL_PROFILES
 from tramwear_cli.vehicle.axle_bridge import CONFIGS
-from tramwear_cli.vehicle.model import WHEELS, WHEELSET_TYPES
-
-WHEEL_NAMES: tuple[str, ...] = tuple(WHEELS)
-"""Wheels in index order 0..3 (docs/conventions.md §1)."""
+from tramwear_cli.vehicle.model import WHEELSET_TYPES
+from tramwear_cli.wheels import WHEELS  # noqa: F401 - the allowed wheel names, in index order 0..3
 
 FRICTION_VARIANTS: tuple[str, ...] = tuple(_FRICTION_PRESETS)
 """Friction variants I–IV (dry, wet, friction modifier, contaminated; docs/contact.md)."""

@@ -32,11 +32,6 @@ from tramwear_cli.wear import DEFAULT_HARDNESS_PA
 from tramwear_cli.wear.kth import DEFAULT_WEAR_MAP, TableWearMap, WearMap
 from tramwear_cli.wear.map_file import read_wear_map_file
 
-WHEEL_NAMES = WHEELS
-
-FLANGE_ANGLE_RAD = math.radians(70.0)
-"""Flange angle of the wheel profiles (docs/tram_data.md §12.2, assumption) for the Nadal limit."""
-
 CLIMB_DISTANCE_M = 2.0
 """Running distance over which Y/Q is averaged for the wheel-climb check (the 2 m window of
 EN 14363's flange-climbing assessment)."""
@@ -133,6 +128,7 @@ def _kernel_inputs(track, operation, vehicle, contact, solver, params: TramParam
     force_nx, force_ny = (nx, ny) if solver.force_grid is None else (int(v) for v in solver.force_grid)
 
     polach = friction.method == "polach"
+    flank = flank_angle_rad(wheel_profile)   # of the case's wheel (70° on the parametric ones)
     scalars = Params(
         speed=float(speed), yaw_rate=float(model.yaw_rate), spin_rate=float(model.spin_rate), r0=float(model.r0),
         shear_modulus=STEEL_SHEAR_MODULUS_PA, poisson=STEEL_POISSON, e_star=STEEL_CONTACT_MODULUS_PA,
@@ -140,11 +136,11 @@ def _kernel_inputs(track, operation, vehicle, contact, solver, params: TramParam
         polach_kA=float(friction.kA) if polach else 0.0, polach_kS=float(friction.kS) if polach else 0.0,
         friction_method=L.POLACH_FORCES if polach else L.FASTSIM_FORCES,
         hardness=float(DEFAULT_HARDNESS_PA), dt=float(solver.time_step_s),
-        nadal_limit=nadal_limit(FLANGE_ANGLE_RAD, friction.mu0), climb_distance=CLIMB_DISTANCE_M,
+        nadal_limit=nadal_limit(flank, friction.mu0), climb_distance=CLIMB_DISTANCE_M,
         loss_time=LOSS_OF_CONTACT_S,
-        # Running surface (tread and flange root) up to 5° below the wheel's flank angle; flank
-        # wear is not laid on the circumference (profiles.regions, docs/contact.md §1.4).
-        running_max_angle=float(running_surface_max_angle_rad(flank_angle_rad(wheel_profile))),
+        # Nadal's limit at the flank angle; the running surface (tread and flange root) up to 5°
+        # below it: flank wear is not laid on the circumference (profiles.regions, docs/contact.md §1.4).
+        running_max_angle=float(running_surface_max_angle_rad(flank)),
         wear=simulation_wear_map(contact).as_array(), nx=nx, ny=ny, force_nx=force_nx, force_ny=force_ny,
         wear_every=wear_every_steps(solver.wear_sample_mm, speed, float(solver.time_step_s)))
 

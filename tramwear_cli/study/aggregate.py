@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from tramwear_cli.scenario.values import WHEEL_NAMES
+from tramwear_cli.wheels import WHEELS
 from tramwear_cli.study.store import ResultStore, StoreError, atomic_write_table
 
 NORMALIZE_MODES = ("curve", "joint", "none")
@@ -136,7 +136,7 @@ def parameter_columns(cases: pd.DataFrame) -> list[str]:
 
 def _case_order(cases: pd.DataFrame):
     rank = {cid: i for i, cid in enumerate(cases["case_id"])}
-    wheel_rank = {w: i for i, w in enumerate(WHEEL_NAMES)}
+    wheel_rank = {w: i for i, w in enumerate(WHEELS)}
 
     def key(column: pd.Series) -> pd.Series:
         if column.name == "case_id":

@@ -7,7 +7,7 @@ import math
 import pandas as pd
 import pyarrow as pa
 
-from tramwear_cli.scenario.values import WHEEL_NAMES
+from tramwear_cli.wheels import WHEELS
 
 UNIT_SCHEMA = pa.schema(
     [
@@ -57,7 +57,7 @@ def failed_rows(excited_wheel: str, orders: list[int], reason: str, amplitude_m:
     """Rows recording a failed unit: one per (order, wheel) with the reason and no results."""
     rows = []
     for order in orders:
-        for wheel in WHEEL_NAMES:
+        for wheel in WHEELS:
             row = {name: math.nan for name in ROW_COLUMNS}
             row.update(
                 excited_wheel=excited_wheel,

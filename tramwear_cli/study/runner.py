@@ -17,7 +17,7 @@ import pandas as pd
 
 import tramwear_cli
 from tramwear_cli.scenario import Scenario, format_orders
-from tramwear_cli.scenario.values import WHEEL_NAMES
+from tramwear_cli.wheels import WHEELS
 from tramwear_cli.study.executor import (
     DEFAULT_JOBS,
     Progress,
@@ -115,9 +115,9 @@ def execute_run(
         check_dask()
     orders = sorted({int(o) for o in orders}) if orders is not None else None
     wheels = list(wheels) if wheels is not None else None
-    unknown = [w for w in (wheels or ()) if w not in WHEEL_NAMES]
+    unknown = [w for w in (wheels or ()) if w not in WHEELS]
     if unknown:
-        raise ValueError(f"unknown wheel {', '.join(unknown)}; allowed: {', '.join(WHEEL_NAMES)}")
+        raise ValueError(f"unknown wheel {', '.join(unknown)}; allowed: {', '.join(WHEELS)}")
     with store.lock():
         manifest = store.read_manifest()
         if manifest is not None and manifest.get("scenario") != scenario.name and not fresh:

@@ -35,7 +35,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from tramwear_cli.scenario.values import WHEEL_NAMES
+from tramwear_cli.wheels import WHEELS
 
 TMP_MARK = ".tmp"
 
@@ -268,7 +268,7 @@ class ResultStore:
         if self.cases_path.is_file():
             rank = {cid: i for i, cid in enumerate(pq.read_table(self.cases_path, columns=["case_id"])
                                                    .column("case_id").to_pylist())}
-        wheel_rank = {w: i for i, w in enumerate(WHEEL_NAMES)}
+        wheel_rank = {w: i for i, w in enumerate(WHEELS)}
         return sorted(keys, key=lambda k: (rank.get(k.case_id, len(rank)), k.case_id,
                                            wheel_rank.get(k.excited_wheel, len(wheel_rank)), k.excited_wheel, k.order))
 

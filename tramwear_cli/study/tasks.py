@@ -28,7 +28,7 @@ from typing import Any
 
 import pyarrow as pa
 
-from tramwear_cli.scenario.values import WHEEL_NAMES
+from tramwear_cli.wheels import WHEELS
 from tramwear_cli.study.columns import failed_rows, to_arrow
 from tramwear_cli.study.protocol import WarmUp, WorkFunctions, WorkModule, missing_members
 from tramwear_cli.study.store import UnitKey, unit_status_of
@@ -247,7 +247,7 @@ def table_status(table: pa.Table) -> tuple[str, str]:
 
 
 def _check_rows(rows, key: UnitKey) -> None:
-    if len(rows) != len(WHEEL_NAMES):
-        raise ValueError(f"unit_rows returned {len(rows)} rows for one order; expected {len(WHEEL_NAMES)}")
+    if len(rows) != len(WHEELS):
+        raise ValueError(f"unit_rows returned {len(rows)} rows for one order; expected {len(WHEELS)}")
     if set(rows["excited_wheel"]) != {key.excited_wheel} or set(rows["order"]) != {key.order}:
         raise ValueError("unit_rows returned rows of another unit")

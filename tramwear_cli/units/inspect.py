@@ -12,14 +12,15 @@ import numpy as np
 
 from tramwear_cli.profiles.regions import region_below
 from tramwear_cli.simulation import layout as L
-from tramwear_cli.simulation.setup import WHEEL_NAMES, KernelInputs
+from tramwear_cli.simulation.setup import KernelInputs
+from tramwear_cli.wheels import WHEELS
 from tramwear_cli.units.state import SettledState
 
 
 def patch_table(inputs: KernelInputs, settled: SettledState) -> list[dict]:
     """One entry per wheel with its patches (SI internally, mm/deg/N in the keys' units)."""
     wheels = []
-    for w, name in enumerate(WHEEL_NAMES):
+    for w, name in enumerate(WHEELS):
         patches = []
         for k in range(int(settled.n_patches[w])):
             rec = settled.patches[w, k]

@@ -30,7 +30,8 @@ from tramwear_cli.linear.jacobian import Linearisation
 from tramwear_cli.linear.response import harmonic_response, tendency_curve
 from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.simulation import layout as L
-from tramwear_cli.simulation.setup import WHEEL_NAMES, KernelInputs
+from tramwear_cli.simulation.setup import KernelInputs
+from tramwear_cli.wheels import WHEELS
 from tramwear_cli.wear.circumferential import bin_centres_rad
 
 METHODS = ("time", "linear")
@@ -62,7 +63,7 @@ def case_arrays(lin: Linearisation, case: CaseModel | dict, inputs: KernelInputs
     out = {f"lin_{name}": np.asarray(getattr(lin, name)) for name in _ARRAYS}
     orders = case.excitation.orders
     for name in case.excitation.wheels:
-        w = WHEEL_NAMES.index(name)
+        w = WHEELS.index(name)
         f = curve_frequencies(lin, w, orders)
         out[f"curve_{name}_frequency_hz"] = f
         out[f"curve_{name}_order"] = 2 * math.pi * f / lin.rolling_rate[w]
@@ -97,7 +98,7 @@ def _wheel_stats(lin: Linearisation, Y: np.ndarray, wheel: int, amplitude: float
 def linear_rows(lin: Linearisation, inputs: KernelInputs, case: CaseModel | dict, wheel: str, orders,
                 residual_rate: float) -> pd.DataFrame:
     """Rows of the units (wheel, orders) from the linearisation (module docstring)."""
-    w_exc = WHEEL_NAMES.index(wheel)
+    w_exc = WHEELS.index(wheel)
     amplitude = float(CaseModel.from_resolved(case).excitation.amplitude_m)
     n_bins = inputs.n_bins
     beta = bin_centres_rad(n_bins)
@@ -107,7 +108,7 @@ def linear_rows(lin: Linearisation, inputs: KernelInputs, case: CaseModel | dict
         resp = harmonic_response(lin, w_exc, float(order), inputs)
         wall = time.perf_counter() - t0
         factor = amplitude * bin_average_attenuation(int(order), n_bins)
-        for w, name in enumerate(WHEEL_NAMES):
+        for w, name in enumerate(WHEELS):
             wear = factor * np.real(resp.wear[w] * np.exp(1j * int(order) * beta))
             initial = harmonic_deviation(int(order), n_bins, amplitude) if w == w_exc else np.zeros(n_bins)
             row = {"excited_wheel": wheel, "order": int(order), "wheel": name, "status": "ok", "reason": "",

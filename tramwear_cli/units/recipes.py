@@ -23,7 +23,8 @@ from tramwear_cli.linear.transient import transient_s as unit_transient_s
 from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.runs import RunOutput, recording_steps, run
-from tramwear_cli.simulation.setup import WHEEL_NAMES, KernelInputs, kernel_inputs
+from tramwear_cli.simulation.setup import KernelInputs, kernel_inputs
+from tramwear_cli.wheels import WHEELS
 from tramwear_cli.units.linear import is_linear, linear_rows, linearisation_from
 from tramwear_cli.units.state import SettledState
 
@@ -105,7 +106,7 @@ def unit_runs(case: CaseModel | dict, settled: SettledState, wheel: str, orders)
     if is_linear(case):
         lin = linearisation_from(settled.linear, inputs.model.dof_labels)
         return UnitRuns(wheel, rows=linear_rows(lin, inputs, case, wheel, orders, settled.residual_rate))
-    w_exc = WHEEL_NAMES.index(wheel)
+    w_exc = WHEELS.index(wheel)
     amp = np.zeros(4)
     amp[w_exc] = float(case.excitation.amplitude_m)
     runs = []

@@ -16,7 +16,7 @@ import pandas as pd
 from tramwear_cli.etc import harmonic_deviation
 from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.simulation import layout as L
-from tramwear_cli.simulation.setup import WHEEL_NAMES
+from tramwear_cli.wheels import WHEELS
 from tramwear_cli.units.recipes import UnitRuns
 from tramwear_cli.units.state import SettledState
 
@@ -32,7 +32,7 @@ def linear_validity(stats: np.ndarray, baseline_stats: np.ndarray, excited: int)
     """Why a unit's response is not linear in its OOR ("" when it is): a wheel that lost
     contact during the recording, or an excited wheel whose normal force left
     ``LINEAR_FORCE_BAND`` around its no-OOR mean."""
-    for w, name in enumerate(WHEEL_NAMES):
+    for w, name in enumerate(WHEELS):
         st = stat_values(stats[w])
         if not (st["normal_force_min_n"] > 0.0):
             return (f"{name} lost contact during the recording (normal force down to 0 N, "
@@ -41,7 +41,7 @@ def linear_validity(stats: np.ndarray, baseline_stats: np.ndarray, excited: int)
     mean0 = stat_values(baseline_stats[excited])["normal_force_mean_n"]
     excursion = max(mean0 - st["normal_force_min_n"], st["normal_force_max_n"] - mean0) / mean0
     if excursion > LINEAR_FORCE_BAND:
-        return (f"normal force of {WHEEL_NAMES[excited]} ranged {st['normal_force_min_n']:.0f}-"
+        return (f"normal force of {WHEELS[excited]} ranged {st['normal_force_min_n']:.0f}-"
                 f"{st['normal_force_max_n']:.0f} N, beyond ±{LINEAR_FORCE_BAND:.0%} of its mean "
                 f"{mean0:.0f} N without OOR: the response is not linear in the OOR")
     return ""
@@ -75,7 +75,7 @@ def unit_rows(case: CaseModel | dict, settled: SettledState, runs: UnitRuns) -> 
     if runs.rows is not None:
         return runs.rows
     wheel = runs.wheel
-    w_exc = WHEEL_NAMES.index(wheel)
+    w_exc = WHEELS.index(wheel)
     amplitude, n_bins, dt = runs.amplitude_m, runs.n_bins, runs.time_step_s
     rows = []
     for run_ in runs.runs:
@@ -87,7 +87,7 @@ def unit_rows(case: CaseModel | dict, settled: SettledState, runs: UnitRuns) -> 
             nonlinear = linear_validity(out.stats, settled.baseline_stats, w_exc)
             if nonlinear:
                 status, reason = "nonlinear", nonlinear
-        for w, name in enumerate(WHEEL_NAMES):
+        for w, name in enumerate(WHEELS):
             # Sampled at the bin centres, where the accumulated bin averages stand.
             initial = harmonic_deviation(order, n_bins, amplitude) if w == w_exc else np.zeros(n_bins)
             row = {
