@@ -9,7 +9,7 @@ import numpy as np
 from tramwear_cli.evolve.loop import StepWear
 from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.units.recipes import spectrum_run
-from tramwear_cli.units.rows import stat_values
+from tramwear_cli.simulation.records import stat_values
 from tramwear_cli.units.state import SettledState
 
 

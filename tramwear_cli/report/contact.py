@@ -7,7 +7,7 @@ Two sources, both written by ``tramwear run``:
   the runs in which the wheel carries no OOR of its own or, failing that, from its own runs;
   the OOR is 1 µm, so these differ from the settled state only by the small dynamic response;
 - the settled state ``settled/<case_id>.npz`` (``patches``: per wheel and patch the record of
-  ``tramwear_cli.simulation.layout`` ``K_*``), which gives each patch's lateral position on
+  ``simulation.records``), which gives each patch's lateral position on
   the wheel and rail profiles (docs/conventions.md §1: ``s`` + towards the field side, the
   flange at negative ``s``), its contact angle, normal force and semi-axes.
 
@@ -27,7 +27,7 @@ import pandas as pd
 from tramwear_cli.profiles.parametric import FLANK_ANGLE_DEG
 from tramwear_cli.profiles.regions import patch_region
 from tramwear_cli.wheels import WHEELS
-from tramwear_cli.simulation import layout as L
+from tramwear_cli.simulation.records import wheel_patches
 
 SHIPPED_FLANK_ANGLE_RAD = math.radians(FLANK_ANGLE_DEG)  # the shipped (parametric) wheels'
 
@@ -85,16 +85,15 @@ def settled_patches(path, case_id: str) -> pd.DataFrame | None:
         return None
     out = []
     for w, wheel in enumerate(WHEELS[: patches.shape[0]]):
-        for k in range(int(n_patches[w])):
-            r = patches[w, k]
+        for k, r in enumerate(wheel_patches(patches, n_patches, w)):
             out.append({
                 "case_id": case_id, "wheel": wheel, "patch": k + 1,
-                "region": contact_region(r[L.K_DELTA]),
-                "contact_angle_deg": math.degrees(r[L.K_DELTA]),
-                "s_wheel_mm": 1e3 * r[L.K_S_WHEEL], "s_rail_mm": 1e3 * r[L.K_S_RAIL],
-                "normal_force_n": r[L.K_NORMAL], "semi_axis_a_mm": 1e3 * r[L.K_A],
-                "semi_axis_b_mm": 1e3 * r[L.K_B], "max_pressure_mpa": 1e-6 * r[L.K_PRESSURE],
-                "creepage_x": r[L.K_XI_X], "creepage_y": r[L.K_XI_Y], "spin_1pm": r[L.K_PHI],
+                "region": contact_region(r["contact_angle_rad"]),
+                "contact_angle_deg": math.degrees(r["contact_angle_rad"]),
+                "s_wheel_mm": 1e3 * r["s_wheel_m"], "s_rail_mm": 1e3 * r["s_rail_m"],
+                "normal_force_n": r["normal_force_n"], "semi_axis_a_mm": 1e3 * r["semi_axis_a_m"],
+                "semi_axis_b_mm": 1e3 * r["semi_axis_b_m"], "max_pressure_mpa": 1e-6 * r["max_pressure_pa"],
+                "creepage_x": r["creepage_x"], "creepage_y": r["creepage_y"], "spin_1pm": r["spin_1pm"],
             })
     return pd.DataFrame(out, columns=PATCH_COLUMNS)
 

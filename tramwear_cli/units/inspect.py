@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from tramwear_cli.profiles.regions import region_below
-from tramwear_cli.simulation import layout as L
+from tramwear_cli.simulation.records import wheel_patches
 from tramwear_cli.simulation.setup import KernelInputs
 from tramwear_cli.wheels import WHEELS
 from tramwear_cli.units.state import SettledState
@@ -22,22 +22,21 @@ def patch_table(inputs: KernelInputs, settled: SettledState) -> list[dict]:
     wheels = []
     for w, name in enumerate(WHEELS):
         patches = []
-        for k in range(int(settled.n_patches[w])):
-            rec = settled.patches[w, k]
+        for rec in wheel_patches(settled.patches, settled.n_patches, w):
             patches.append({
-                "y_wheel_mm": 1e3 * rec[L.K_S_WHEEL],
-                "y_rail_mm": 1e3 * rec[L.K_S_RAIL],
-                "contact_angle_deg": math.degrees(rec[L.K_DELTA]),
-                "region": region_below(rec[L.K_DELTA], inputs.params.running_max_angle),
-                "normal_force_n": rec[L.K_NORMAL],
-                "longitudinal_creepage": rec[L.K_XI_X],
-                "lateral_creepage": rec[L.K_XI_Y],
-                "spin_creepage_1pm": rec[L.K_PHI],
-                "semi_axis_a_mm": 1e3 * rec[L.K_A],
-                "semi_axis_b_mm": 1e3 * rec[L.K_B],
-                "rolling_radius_mm": 1e3 * rec[L.K_RADIUS],
-                "max_pressure_mpa": 1e-6 * rec[L.K_PRESSURE],
-                "lead_mm": 1e3 * rec[L.K_X_LEAD],
+                "y_wheel_mm": 1e3 * rec["s_wheel_m"],
+                "y_rail_mm": 1e3 * rec["s_rail_m"],
+                "contact_angle_deg": math.degrees(rec["contact_angle_rad"]),
+                "region": region_below(rec["contact_angle_rad"], inputs.params.running_max_angle),
+                "normal_force_n": rec["normal_force_n"],
+                "longitudinal_creepage": rec["creepage_x"],
+                "lateral_creepage": rec["creepage_y"],
+                "spin_creepage_1pm": rec["spin_1pm"],
+                "semi_axis_a_mm": 1e3 * rec["semi_axis_a_m"],
+                "semi_axis_b_mm": 1e3 * rec["semi_axis_b_m"],
+                "rolling_radius_mm": 1e3 * rec["rolling_radius_m"],
+                "max_pressure_mpa": 1e-6 * rec["max_pressure_pa"],
+                "lead_mm": 1e3 * rec["lead_m"],
             })
         wheels.append({"wheel": name, "patches": patches})
     return wheels
@@ -48,12 +47,11 @@ def wheel_forces(inputs: KernelInputs, settled: SettledState) -> np.ndarray:
     out = np.zeros((4, 3))
     side = inputs.structure.side
     for w in range(4):
-        for k in range(int(settled.n_patches[w])):
-            rec = settled.patches[w, k]
-            d = rec[L.K_DELTA]
-            out[w, 0] += rec[L.K_FX]
-            out[w, 1] += rec[L.K_FY] * math.cos(d) - side[w] * rec[L.K_NORMAL] * math.sin(d)
-            out[w, 2] += side[w] * rec[L.K_FY] * math.sin(d) + rec[L.K_NORMAL] * math.cos(d)
+        for rec in wheel_patches(settled.patches, settled.n_patches, w):
+            d = rec["contact_angle_rad"]
+            out[w, 0] += rec["creep_force_x_n"]
+            out[w, 1] += rec["creep_force_y_n"] * math.cos(d) - side[w] * rec["normal_force_n"] * math.sin(d)
+            out[w, 2] += side[w] * rec["creep_force_y_n"] * math.sin(d) + rec["normal_force_n"] * math.cos(d)
     return out
 
 

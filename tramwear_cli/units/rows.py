@@ -15,7 +15,7 @@ import pandas as pd
 
 from tramwear_cli.etc import harmonic_deviation
 from tramwear_cli.scenario.schema import CaseModel
-from tramwear_cli.simulation import layout as L
+from tramwear_cli.simulation.records import STAT_COLUMNS, stat_values  # noqa: F401 - STAT_COLUMNS: the rows' columns
 from tramwear_cli.wheels import WHEELS
 from tramwear_cli.units.recipes import UnitRuns
 from tramwear_cli.units.state import SettledState
@@ -45,28 +45,6 @@ def linear_validity(stats: np.ndarray, baseline_stats: np.ndarray, excited: int)
                 f"{st['normal_force_max_n']:.0f} N, beyond ±{LINEAR_FORCE_BAND:.0%} of its mean "
                 f"{mean0:.0f} N without OOR: the response is not linear in the OOR")
     return ""
-
-
-STAT_COLUMNS = ("normal_force_mean_n", "normal_force_min_n", "normal_force_max_n",
-                "creepage_x_mean", "creepage_y_mean", "spin_mean_1pm", "patches_mean",
-                "patches_max")
-
-
-def stat_values(st: np.ndarray) -> dict:
-    c = st[L.S_COUNT]
-    if c <= 0:
-        return {name: float("nan") for name in STAT_COLUMNS} | {"rolling_radius_m": float("nan")}
-    return {
-        "normal_force_mean_n": st[L.S_N_SUM] / c,
-        "normal_force_min_n": st[L.S_N_MIN],
-        "normal_force_max_n": st[L.S_N_MAX],
-        "creepage_x_mean": st[L.S_XI_X_SUM] / c,
-        "creepage_y_mean": st[L.S_XI_Y_SUM] / c,
-        "spin_mean_1pm": st[L.S_PHI_SUM] / c,
-        "patches_mean": st[L.S_PATCH_SUM] / c,
-        "patches_max": st[L.S_PATCH_MAX],
-        "rolling_radius_m": st[L.S_RADIUS_SUM] / c,
-    }
 
 
 def unit_rows(case: CaseModel | dict, settled: SettledState, runs: UnitRuns) -> pd.DataFrame:
