@@ -115,6 +115,66 @@ def creep_fastsim(need_fields, pm, a, b, normal, G, c11, c22, c23, mu, fA, fB, V
 
 
 @njit(cache=True)
+def creep_forces(pm, a, b, normal, xi_x, xi_y, phi, need_fields, ws):
+    """(fx, fy, mz) on the wheel of a patch with semi-axes a, b, normal force and creepages, by
+    the case's method (``pm.friction_method``), and with ``need_fields`` FASTSIM's element
+    fields of the wear grid in ``ws`` (``creep_fastsim``)."""
+    G = pm.shear_modulus
+    V = pm.speed
+    c11, c22, c23, c33 = kalker_coefficients_kernel(a / b, pm.poisson)
+    if pm.friction_method == FASTSIM_FORCES:
+        return creep_fastsim(need_fields, pm, a, b, normal, G, c11, c22, c23, pm.mu0, pm.fric_A, pm.fric_B, V,
+                             1.0, xi_x, xi_y, phi, ws)
+    # Polach's method for the forces, FASTSIM with the matching reduced slope and the same
+    # friction level for the spin moment and the element fields that the wear model needs
+    # (docs/design.md §4). Polach's friction uses the global slip velocity (docs/references.md §4.1).
+    mu = polach_global_mu_kernel(pm.mu0, pm.fric_A, pm.fric_B, V, xi_x, xi_y)
+    fx, fy = polach_kernel(a, b, normal, G, c11, c22, c23, mu, pm.polach_kA, pm.polach_kS, xi_x, xi_y, phi)
+    flex = fastsim_flex_factor_kernel(a, b, normal, G, c11, c22, mu, pm.polach_kA, pm.polach_kS, xi_x, xi_y, phi)
+    _, _, mz = creep_fastsim(need_fields, pm, a, b, normal, G, c11, c22, c23, mu, 0.0, 0.0, V, flex,
+                             xi_x, xi_y, phi, ws)
+    return fx, fy, mz
+
+
+@njit(cache=True)
+def patch_wear(pm, a, b, normal, cos_delta, ws):
+    """(radial wear depth per passage (m), its longitudinal position from the contact point (m))
+    of a patch whose FASTSIM fields on the wear grid are in ``ws`` (KTH, ``wear.kth``)."""
+    # peak (Pa) of FASTSIM's parabolic pressure, 2N/(pi a b): 4/3 of Hertz's
+    # (Kalker 1982; docs/references.md §3.3), the pressure the wear map reads
+    p_peak = 2.0 * normal / (math.pi * a * b)
+    depth, x_wear, _ = patch_wear_params_kernel(ws.p, ws.vs, ws.slip, ws.dx, ws.xc, pm.nx, pm.ny, pm.speed,
+                                                pm.hardness, p_peak, pm.wear, ws.p[0:0])  # no per-strip output
+    # A layer of normal depth d lowers the profile r(y) at its lateral band by d / cos(delta):
+    # the radial measure in which the OOR enters (pen += dr cos delta).
+    return depth / cos_delta, x_wear
+
+
+@njit(cache=True)
+def record_patch(rec, normal, a, b, xi_x, xi_y, phi, fx, fy, mz, delta, s_wheel, s_rail, radius, x_lead,
+                 depth, x_wear, pen, p0):
+    """Fill one patch record (``layout.K_*``; decoded by ``simulation.records``)."""
+    rec[K_NORMAL] = normal
+    rec[K_A] = a
+    rec[K_B] = b
+    rec[K_XI_X] = xi_x
+    rec[K_XI_Y] = xi_y
+    rec[K_PHI] = phi
+    rec[K_FX] = fx
+    rec[K_FY] = fy
+    rec[K_MZ] = mz
+    rec[K_DELTA] = delta
+    rec[K_S_WHEEL] = s_wheel
+    rec[K_S_RAIL] = s_rail
+    rec[K_RADIUS] = radius
+    rec[K_X_LEAD] = x_lead
+    rec[K_WEAR_DEPTH] = depth
+    rec[K_X_WEAR] = x_wear
+    rec[K_PENETRATION] = pen
+    rec[K_PRESSURE] = p0
+
+
+@njit(cache=True)
 def wheel_contact_kernel(w, disp, vel, beta, ramp, st, ex, pm, tables, with_wear, ws):
     """Contact of wheel (rim) ``w`` with its rail.
 
@@ -148,23 +208,15 @@ def wheel_contact_kernel(w, disp, vel, beta, ramp, st, ex, pm, tables, with_wear
     x_c = x, y_c = (0, cos d, side·sin d), n = (0, -side·sin d, cos d), right-handed
     (docs/conventions.md §1–2, docs/references.md §2.1 signs).
     """
-    nx = pm.nx
-    ny = pm.ny
     side = st.side[w]
     centre = st.rim_centre[w]
     search_out = ws.search_out
     patch = ws.patches[w]
     wrench = ws.wrench
-    p, q, vs, slip, dx, xc = ws.p, ws.q, ws.vs, ws.slip, ws.dx, ws.xc
     V = pm.speed
     Om = pm.yaw_rate
     Ws = pm.spin_rate
-    G = pm.shear_modulus
-    nu = pm.poisson
     e_star = pm.e_star
-    mu0 = pm.mu0
-    fA = pm.fric_A
-    fB = pm.fric_B
     for i in range(6):
         wrench[i] = 0.0
 
@@ -238,34 +290,11 @@ def wheel_contact_kernel(w, disp, vel, beta, ramp, st, ex, pm, tables, with_wear
         # Only the running surface (tread and flange root) carries the radius deviation;
         # flank wear thins the flange instead and is not evaluated (profiles/regions.py).
         wear_here = with_wear and abs(delta) <= pm.running_max_angle
-        c11, c22, c23, c33 = kalker_coefficients_kernel(a / b, nu)
-        if pm.friction_method == FASTSIM_FORCES:
-            fx, fy, mz = creep_fastsim(wear_here, pm, a, b, normal, G, c11, c22, c23, mu0, fA, fB, V,
-                                       1.0, xi_x, xi_y, phi, ws)
-        else:
-            # Polach's method for the forces, FASTSIM with the matching reduced slope and the
-            # same friction level for the spin moment and the element fields that the wear
-            # model needs (docs/design.md §4). Polach's friction uses the global slip velocity
-            # (docs/references.md §4.1).
-            mu = polach_global_mu_kernel(mu0, fA, fB, V, xi_x, xi_y)
-            fx, fy = polach_kernel(a, b, normal, G, c11, c22, c23, mu, pm.polach_kA, pm.polach_kS,
-                                   xi_x, xi_y, phi)
-            flex = fastsim_flex_factor_kernel(a, b, normal, G, c11, c22, mu, pm.polach_kA,
-                                              pm.polach_kS, xi_x, xi_y, phi)
-            fx_fs, fy_fs, mz = creep_fastsim(wear_here, pm, a, b, normal, G, c11, c22, c23, mu, 0.0,
-                                             0.0, V, flex, xi_x, xi_y, phi, ws)
+        fx, fy, mz = creep_forces(pm, a, b, normal, xi_x, xi_y, phi, wear_here, ws)
         depth = 0.0
         x_wear = 0.0
         if wear_here:
-            # peak (Pa) of FASTSIM's parabolic pressure, 2N/(pi a b): 4/3 of Hertz's
-            # (Kalker 1982; docs/references.md §3.3), the pressure the wear map reads
-            p_peak = 2.0 * normal / (math.pi * a * b)
-            depth, x_wear, _ = patch_wear_params_kernel(p, vs, slip, dx, xc, nx, ny, V,
-                                                        pm.hardness, p_peak, pm.wear,
-                                                        p[0:0])  # no per-strip output
-            # A layer of normal depth d lowers the profile r(y) at its lateral band by
-            # d / cos(delta): the radial measure in which the OOR enters (pen += dr cos delta).
-            depth /= cd
+            depth, x_wear = patch_wear(pm, a, b, normal, cd, ws)
 
         # Force of the rail on the wheel (frame axes) and its moment about the rim centre.
         Fx = fx
@@ -279,25 +308,8 @@ def wheel_contact_kernel(w, disp, vel, beta, ramp, st, ex, pm, tables, with_wear
         wrench[4] += rcz * Fx - rcx * Fz + mz * nny
         wrench[5] += rcx * Fy - rcy * Fx + mz * nnz
 
-        rec = patch[n_used]
-        rec[K_NORMAL] = normal
-        rec[K_A] = a
-        rec[K_B] = b
-        rec[K_XI_X] = xi_x
-        rec[K_XI_Y] = xi_y
-        rec[K_PHI] = phi
-        rec[K_FX] = fx
-        rec[K_FY] = fy
-        rec[K_MZ] = mz
-        rec[K_DELTA] = delta
-        rec[K_S_WHEEL] = search_out[k, F_S_WHEEL]
-        rec[K_S_RAIL] = search_out[k, F_S_RAIL]
-        rec[K_RADIUS] = radius
-        rec[K_X_LEAD] = x_lead
-        rec[K_WEAR_DEPTH] = depth
-        rec[K_X_WEAR] = x_lead + x_wear
-        rec[K_PENETRATION] = pen
-        rec[K_PRESSURE] = p0
+        record_patch(patch[n_used], normal, a, b, xi_x, xi_y, phi, fx, fy, mz, delta, search_out[k, F_S_WHEEL],
+                     search_out[k, F_S_RAIL], radius, x_lead, depth, x_lead + x_wear, pen, p0)
         n_used += 1
     return n_used
 
