@@ -12,7 +12,7 @@ centres ``x_i = a_j - (i+1/2) dx_j`` (i = 0 at the leading edge). Tractions are 
 at the element centres: the march from the leading edge (q = 0) to the first centre is a
 half step, then full steps, with the spin term integrated exactly over each step
 (``phi * mean(x)``). In full adhesion this reproduces Kalker's linear forces with a
-second-order grid error (0.5/n^2 on an n x n grid, tests/test_contact_fastsim.py).
+second-order grid error (0.5/n^2 on an n x n grid, tests/contact/test_contact_fastsim.py).
 
 Traction bound: Kalker's parabolic pressure ``p = 2N/(pi a b) (1 - x^2/a^2 - y^2/b^2)``
 (docs/references.md §3.3, item 3), bound ``mu p``. The element pressure reported is this same p,

@@ -10,7 +10,7 @@ CONTACT ``eli``/``hzcalc3d``, Vollebregt & Kalker):
 The kernels do not solve this per call: at import, g, K and E are tabulated against
 ``t = ln(A_min/A_max)`` on a uniform grid of 8193 points over [ln 1e-6, 0] (solved by bisection with
 scipy's elliptic integrals) and interpolated linearly; the relative interpolation error
-is < 1e-6 (tests/test_contact_hertz.py). Ratios below 1e-6 are clamped to the table end.
+is < 1e-6 (tests/contact/test_contact_hertz.py). Ratios below 1e-6 are clamped to the table end.
 
 Semi-axes, approach and peak pressure (docs/references.md §1.3, CONTACT ``hzcalc3d``):
 ``rho = 2/(A+B)``, ``c = sqrt(ab) = [3 N rho E / (4 pi E* sqrt(g))]^(1/3)``,

@@ -13,7 +13,7 @@ creepages, spin, wear depth per passage, the material-angle offset of the wear p
 ``s = x_wear / r``, contact angle, rolling radius and the wear position x_wear itself.
 
 Jacobians by central differences (steps ``POSITION_STEP_M`` per unit of contact-point
-motion, ``VELOCITY_STEP_MPS``, ``RADIUS_STEP_M``; tests/test_linear_timedomain.py halves them
+motion, ``VELOCITY_STEP_MPS``, ``RADIUS_STEP_M``; tests/linear/test_linear_timedomain.py halves them
 and compares with a small time-domain perturbation). The OOR of wheel w reaches patch k as a
 radius deviation at the patch's material angle: the kernel's ``oor_amp cos(oor_order (beta +
 c_k))``, c_k = x_k / r_k, which the normal contact damping sees through its rate. A radius

@@ -97,7 +97,7 @@ def tendency_curve(lin: Linearisation, wheel: int, frequencies_hz: np.ndarray,
     motion, ``linear.trajectory``), by the modal expansion of the first-order system
     ``x' = S x + B u`` (S = [[0, I], [A_q, A_v]] = V Λ V⁻¹): ``x(ω) = V (iω − Λ)⁻¹ V⁻¹ B``,
     one eigen-decomposition for the whole curve instead of a solve per frequency (agrees with
-    the direct solve to rounding, tests/test_linear_response.py)."""
+    the direct solve to rounding, tests/linear/test_linear_response.py)."""
     f = np.asarray(frequencies_hz, dtype=float)
     n = lin.A_q.shape[0]
     k = lin.patches_of(wheel)

@@ -45,7 +45,7 @@ def recording_run(inputs: KernelInputs, q, v, oor_amp=None, oor_order=None,
 def spectrum_run(case: CaseModel | dict, settled: SettledState, amplitudes_m, orders, phases_rad) -> RunOutput:
     """The recording run with an arbitrary OOR on the wheels: (4, m) amplitudes (m), orders
     and phases (rad), Δr_w(β) = Σ_k A_wk cos(θ_wk β + φ_wk). One harmonic of phase 0 on one
-    wheel reproduces that order's ETC unit bit for bit (tests/test_oor_kernel.py)."""
+    wheel reproduces that order's ETC unit bit for bit (tests/simulation/test_oor_kernel.py)."""
     inputs = kernel_inputs(case)
     harmonics = tuple(np.ascontiguousarray(np.atleast_2d(a), dtype=np.float64) for a in (amplitudes_m, orders, phases_rad))
     return recording_run(inputs, settled.q, settled.v, harmonics=harmonics)

@@ -340,7 +340,7 @@ def _wear_coefficient_array_kernel(pressure, slip_velocity, hardness, params, ou
 #    grids; with it, see docs/wear_and_etc.md §2.
 #
 # Depth, x_wear and their sensitivities to N, xi_x, xi_y then converge at second order in nx
-# (tests/test_wear_patch.py; docs/wear_and_etc.md §2).
+# (tests/wear/test_wear_patch.py; docs/wear_and_etc.md §2).
 
 KIND_NONE = 0
 KIND_SLIP = 1

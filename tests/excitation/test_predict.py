@@ -16,7 +16,7 @@ from tramwear_cli.excitation.predict import distance_to_limit, grown_amplitude, 
 from tramwear_cli.study import aggregate
 from tramwear_cli.study.store import ResultStore
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "oor_front_inner_synthetic.csv"
 runner = CliRunner()
 

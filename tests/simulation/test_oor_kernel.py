@@ -11,7 +11,7 @@ from tramwear_cli.simulation.kernel import oor_deviation, oor_deviation_rate, oo
 from tramwear_cli.units.recipes import oor_wear, spectrum_run
 from tramwear_cli.units.settle import settle_case
 
-ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
+ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
 
 
 def test_deviation_is_the_sum_of_the_harmonics():

@@ -6,7 +6,7 @@ import pytest
 
 from tramwear_cli.scenario import ScenarioError, load_scenario, scenario_from_dict
 
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
 
 def load(raw, overrides=()):

@@ -1,5 +1,5 @@
 """`tramwear evolve` end to end with a synthetic simulation (the closed loop against the real
-one: tests/test_closed_loop.py), and the linear-validity rule of the work units."""
+one: tests/evolve/test_closed_loop.py), and the linear-validity rule of the work units."""
 
 import math
 from pathlib import Path
@@ -17,7 +17,7 @@ from tramwear_cli.units.rows import LINEAR_FORCE_BAND, linear_validity
 
 from test_evolve_loop import RADIUS, linear_response
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "oor_front_inner_synthetic.csv"
 runner = CliRunner()
 

@@ -8,7 +8,7 @@ from tramwear_cli.scenario import ScenarioError, load_scenario, scenario_from_di
 from tramwear_cli.scenario.schema import SolverModel
 from tramwear_cli.track.speed import curving_speed_mps
 
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
 
 def load(raw, **kw):

@@ -1,6 +1,6 @@
 """The Dask executor (issue 15) on a LocalCluster: same store as the local executor, a dying
 worker is retried or its unit recorded as failed, and the errors without the extra or a
-scheduler (Ctrl-C: tests/test_cli_run.py, parametrized over both executors).
+scheduler (Ctrl-C: tests/cli/test_cli_run.py, parametrized over both executors).
 
 Skipped when the [dask] extra (dask, distributed) is not installed, except the test of the
 message that asks for it."""

@@ -18,7 +18,7 @@ from tramwear_cli.scenario import load_scenario
 from tramwear_cli.units.recipes import oor_wear, spectrum_run
 from tramwear_cli.units.settle import settle_case
 
-ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
+ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
 ORDERS = [5, 17, 26, 44]
 INNER = 1
 A0 = 1e-6

@@ -15,7 +15,7 @@ from typer.testing import CliRunner
 from tramwear_cli.cli import app
 from tramwear_cli.study.columns import UNIT_SCHEMA
 
-SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "smoke.yaml"
+SCENARIO = Path(__file__).resolve().parents[2] / "scenarios" / "smoke.yaml"
 
 def test_smoke_run_and_etc(tmp_path):
     runner = CliRunner()

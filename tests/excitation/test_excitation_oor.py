@@ -8,7 +8,7 @@ import pytest
 from tramwear_cli.excitation import OorFileError, read_oor_file, write_spectrum_file
 from tramwear_cli.etc import fourier_coefficient
 
-ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
+ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
 
 
 def trace(tmp_path, n=72, harmonics=((5, 2.0, 30.0), (17, 0.5, -100.0)), closing=False, header=True):

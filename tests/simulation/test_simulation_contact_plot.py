@@ -72,7 +72,7 @@ def test_contact_command_places_every_settled_wheel_on_its_rail(tmp_path):
 
     from tramwear_cli.cli import app
 
-    scenario = Path(__file__).resolve().parents[1] / "scenarios" / "smoke.yaml"
+    scenario = Path(__file__).resolve().parents[2] / "scenarios" / "smoke.yaml"
     result = CliRunner().invoke(app, ["contact", str(scenario), "--json", "--plot", str(tmp_path / "c.png")])
     assert result.exit_code == 0, result.output
     (case,) = json.loads(result.output[: result.output.rindex("]") + 1])

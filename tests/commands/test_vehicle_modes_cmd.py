@@ -10,7 +10,7 @@ from tramwear_cli.cli import app
 from tramwear_cli.commands.model_cmds import modes_result
 from tramwear_cli.scenario.schema import CaseModel
 
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
 
 def _case(flexibility="D", radius=60.0, speed_kmh=22.5, factor=1.0):

@@ -157,7 +157,7 @@ def test_report_of_a_real_smoke_run(tmp_path):
 
     from tramwear_cli.scenario import load_scenario
 
-    scenario = load_scenario(Path(__file__).resolve().parents[1] / "scenarios" / "smoke.yaml")
+    scenario = load_scenario(Path(__file__).resolve().parents[2] / "scenarios" / "smoke.yaml")
     store = ResultStore(tmp_path / "smoke")
     execute_run(scenario, store, jobs=1, command=["test"])
     result = build_report([store.root], tmp_path / "out")

@@ -26,7 +26,7 @@ from tramwear_cli.units.settle import static_estimate
 
 from helpers.wheel_on_rail import DROP_M, straight_inputs, wheel_contact
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")

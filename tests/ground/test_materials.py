@@ -7,7 +7,7 @@ import pytest
 
 from tramwear_cli import materials as m
 
-PACKAGE = pathlib.Path(__file__).resolve().parents[1] / "tramwear_cli"
+PACKAGE = pathlib.Path(__file__).resolve().parents[2] / "tramwear_cli"
 
 
 def test_derived_moduli_of_isotropic_steel():

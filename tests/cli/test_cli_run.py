@@ -1,6 +1,6 @@
 """``tramwear validate``, ``run`` and ``etc`` end to end with the synthetic work functions.
 
-The real simulation is exercised by tests/test_cli_run_smoke.py."""
+The real simulation is exercised by tests/cli/test_cli_run_smoke.py."""
 
 import json
 import signal

@@ -12,7 +12,7 @@ from typer.testing import CliRunner
 from tramwear_cli.cli import app
 from tramwear_cli.study.columns import UNIT_SCHEMA
 
-SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "smoke.yaml"
+SCENARIO = Path(__file__).resolve().parents[2] / "scenarios" / "smoke.yaml"
 
 
 def test_linear_run_writes_the_time_domain_rows_and_a_fine_curve(tmp_path):

@@ -12,7 +12,7 @@ import tramwear_cli
 from tramwear_cli.cli import app
 from tramwear_cli.scenario import load_scenario
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 runner = CliRunner()
 
 

@@ -12,7 +12,7 @@ from tramwear_cli.study.preview import (DEFAULT_SETTLE_S, DEFAULT_UNIT_S, START_
                                         estimate_wall_s, measured_costs)
 from tramwear_cli.study.store import ResultStore
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_the_estimate_spreads_settling_and_units_over_the_workers():

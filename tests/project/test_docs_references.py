@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 TREES = ("tramwear_cli", "tests", "benchmarks", "docs", "scenarios", "examples")
 TOP_FILES = ("README.md",)
 SUFFIXES = {".py", ".md", ".yaml", ".yml", ".toml", ".txt", ".rst"}

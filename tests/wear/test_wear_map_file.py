@@ -13,7 +13,7 @@ from tramwear_cli.wear.kth import DEFAULT_HARDNESS_PA as H
 from tramwear_cli.wear.kth import DEFAULT_WEAR_MAP, wear_coefficient
 from tramwear_cli.wear.map_file import WearMapFileError, read_wear_map_file
 
-ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
+ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
 JENDEL_FILE = ROOT / "examples" / "wear_maps" / "jendel_steps.txt"
 CONTINUOUS_FILE = ROOT / "examples" / "wear_maps" / "jendel_continuous.txt"
 P = np.linspace(0.0, 1.2, 121)[:, None] * H
