@@ -67,7 +67,9 @@ def lin(monkeypatch):
     par[L.P_R0] = RADIUS
     inputs = SimpleNamespace(par=par, spin_row=np.zeros((4, 1)), model=SimpleNamespace(dof_labels=("body.z",)),
                              structure=SimpleNamespace(rim_map=np.zeros((4, 6, 1))))
-    return J.linearise_state(inputs, np.zeros(1), np.zeros(1))
+    # the fake stands for the whole model's evaluate: difference it (the default per-wheel blocks
+    # need the kernel; tests/test_linear_blocks.py checks them against this path)
+    return J.linearise_state(inputs, np.zeros(1), np.zeros(1), blocks=False)
 
 
 def _closed_form(order: float):

@@ -20,6 +20,7 @@ from functools import lru_cache
 import numba
 import numpy as np
 
+from tramwear_cli.linear.jacobian import wheel_block_jacobians
 from tramwear_cli.simulation.bundles import Excitation, excitation
 from tramwear_cli.simulation.kernel import accelerations_kernel
 from tramwear_cli.simulation.setup import KernelInputs
@@ -61,8 +62,13 @@ def _no_excitation(n_dof: int) -> Excitation:
     return excitation(n_dof)
 
 
-def steady_state(inputs: KernelInputs, q0: np.ndarray, v0: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
-    """Newton iteration from (q0, v0); returns (q, v, largest residual acceleration)."""
+def steady_state(inputs: KernelInputs, q0: np.ndarray, v0: np.ndarray, *,
+                 blocks: bool = True) -> tuple[np.ndarray, np.ndarray, float]:
+    """Newton iteration from (q0, v0); returns (q, v, largest residual acceleration).
+    ``blocks``: the Jacobian from the structure's matrices and each wheel's contact
+    differenced alone (``linear.jacobian.wheel_block_jacobians``, the same secants to
+    rounding); False: central differences of the whole residual (2 (n + free) evaluations
+    of the whole model per iteration)."""
     model = inputs.model
     spin = np.flatnonzero(inputs.structure.bounded == 0.0)
     n = model.n_dof
@@ -95,13 +101,11 @@ def steady_state(inputs: KernelInputs, q0: np.ndarray, v0: np.ndarray) -> tuple[
         # Central differences: with forward ones the Jacobian's error stalled Newton's method
         # at 1e-2–1e-1 m/s² where the rims' torsion balances saturated longitudinal creep
         # (friction III/IV, solid axle); central ones converge there too.
-        J = np.empty((len(r), len(x)))
-        for j in range(len(x)):
-            xp = x.copy()
-            xm = x.copy()
-            xp[j] += steps[j]
-            xm[j] -= steps[j]
-            J[:, j] = (residual(xp) - residual(xm)) / (2.0 * steps[j])
+        if blocks:
+            q, v = unpack(x)
+            J = _block_jacobian(inputs, q, v, spin, steps, scale_k * K_spin)
+        else:
+            J = _difference_jacobian(residual, x, steps)
         dx = np.linalg.lstsq(J, -r, rcond=1e-12)[0]
         alpha = 1.0
         while alpha > 1.0 / 256.0:  # backtracking on the sum of squares
@@ -117,3 +121,27 @@ def steady_state(inputs: KernelInputs, q0: np.ndarray, v0: np.ndarray) -> tuple[
     norm = np.abs(r).max()
     q, v = unpack(x)
     return q, v, float(norm)
+
+
+def _difference_jacobian(residual, x: np.ndarray, steps: np.ndarray) -> np.ndarray:
+    """Central differences of the whole residual over every unknown."""
+    J = np.empty((len(residual(x)), len(x)))
+    for j in range(len(x)):
+        xp = x.copy()
+        xm = x.copy()
+        xp[j] += steps[j]
+        xm[j] -= steps[j]
+        J[:, j] = (residual(xp) - residual(xm)) / (2.0 * steps[j])
+    return J
+
+
+def _block_jacobian(inputs: KernelInputs, q: np.ndarray, v: np.ndarray, spin: np.ndarray, steps: np.ndarray,
+                    K_spin_scaled: np.ndarray) -> np.ndarray:
+    """Jacobian of the residual [accelerations; scaled wind-up rates] with respect to
+    [q; free rates] at the same steps as :func:`_difference_jacobian`:
+    [[A_q, A_v[:, spin]], [0, K_spin_scaled]] (the second row is linear)."""
+    n = len(q)
+    v_steps = np.zeros(n)
+    v_steps[spin] = steps[n:]
+    A_q, A_v = wheel_block_jacobians(inputs, q, v, steps[:n], v_steps, spin)
+    return np.block([[A_q, A_v[:, spin]], [np.zeros((n, n)), K_spin_scaled]])
