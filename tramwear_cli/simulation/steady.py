@@ -105,7 +105,7 @@ def steady_state(inputs: KernelInputs, q0: np.ndarray, v0: np.ndarray, *,
             q, v = unpack(x)
             J = _block_jacobian(inputs, q, v, spin, steps, scale_k * K_spin)
         else:
-            J = _difference_jacobian(residual, x, steps)
+            J = _difference_jacobian(residual, x, steps, len(r))
         dx = np.linalg.lstsq(J, -r, rcond=1e-12)[0]
         alpha = 1.0
         while alpha > 1.0 / 256.0:  # backtracking on the sum of squares
@@ -123,9 +123,9 @@ def steady_state(inputs: KernelInputs, q0: np.ndarray, v0: np.ndarray, *,
     return q, v, float(norm)
 
 
-def _difference_jacobian(residual, x: np.ndarray, steps: np.ndarray) -> np.ndarray:
-    """Central differences of the whole residual over every unknown."""
-    J = np.empty((len(residual(x)), len(x)))
+def _difference_jacobian(residual, x: np.ndarray, steps: np.ndarray, rows: int) -> np.ndarray:
+    """Central differences of the whole residual (``rows`` long) over every unknown."""
+    J = np.empty((rows, len(x)))
     for j in range(len(x)):
         xp = x.copy()
         xm = x.copy()
