@@ -63,12 +63,15 @@ def _no_excitation(n_dof: int) -> Excitation:
 
 
 def steady_state(inputs: KernelInputs, q0: np.ndarray, v0: np.ndarray, *,
-                 blocks: bool = True) -> tuple[np.ndarray, np.ndarray, float]:
+                 blocks: bool = False) -> tuple[np.ndarray, np.ndarray, float]:
     """Newton iteration from (q0, v0); returns (q, v, largest residual acceleration).
     ``blocks``: the Jacobian from the structure's matrices and each wheel's contact
-    differenced alone (``linear.jacobian.wheel_block_jacobians``, the same secants to
-    rounding); False: central differences of the whole residual (2 (n + free) evaluations
-    of the whole model per iteration)."""
+    differenced alone (``linear.jacobian.wheel_block_jacobians``: the same secants to
+    rounding, at R = 60 m 0.18 s instead of 1.0 s for the 9 iterations); False (default):
+    central differences of the whole residual (2 (n + free) evaluations of the whole model
+    per iteration). Not the default because Newton stops at the residual's noise, so the
+    Jacobian's last bits move the state (6e-11 m at R = 60 m) and with it every settled
+    state's bits; docs/linear.md, "Cost of a linearisation"."""
     model = inputs.model
     spin = np.flatnonzero(inputs.structure.bounded == 0.0)
     n = model.n_dof
