@@ -306,6 +306,7 @@ class WheelBlocks:
         self.inputs, self.counts0, self.with_outputs = inputs, counts0, with_outputs
         self.n, self.m = len(q0), len(layout) * N_OUT if with_outputs else 0
         self.maps = [WW.input_map(inputs, w) for w in range(4)]
+        self.outputs = [WW.output_map(inputs, w) for w in range(4)]
         self.x0 = [Mq @ q0 + Mv @ v0 for Mq, Mv in self.maps]
         self.wheel_layout = [[(w, k) for k in range(int(counts0[w]))] for w in range(4)]
         first = [next((p for p, (pw, _) in enumerate(layout) if pw == w), 0) for w in range(4)]
@@ -336,7 +337,7 @@ class WheelBlocks:
         """``(∂acc, ∂y_w)`` along ``direction`` of wheel w's inputs."""
         x0 = self.x0[w]
         d_wrench, d_y = _central_difference(lambda h: self._state_call(w, x0 + h * direction), step)
-        return WW.output_map(self.inputs, w) @ d_wrench, d_y
+        return self.outputs[w] @ d_wrench, d_y
 
     def state_jacobians(self, q_steps: np.ndarray | None = None, v_steps: np.ndarray | None = None,
                         v_columns=None) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -369,7 +370,7 @@ class WheelBlocks:
         d_wrench, d_y = _central_difference(at, RADIUS_STEP_M)
         dy = np.zeros(self.m)
         dy[self.rows[w]] = d_y
-        return WW.output_map(self.inputs, w) @ d_wrench, dy
+        return self.outputs[w] @ d_wrench, dy
 
 
 def _moving_columns(M: np.ndarray, wanted: np.ndarray | None = None) -> np.ndarray:
