@@ -45,7 +45,7 @@ WHEELS = ("front_outer", "front_inner", "rear_outer", "rear_inner")
 
 @njit(cache=True)
 def _loop_structure(n_calls, q, v, st, ex, pm, tables, ws):
-    """The structural part of ``_accelerations``: everything but the contact kernels."""
+    """The structural part of ``accelerations_at``: everything but the contact kernels."""
     acc = ws.acc
     for _ in range(n_calls):
         K.structural_accelerations(q, v, acc, st, ex)

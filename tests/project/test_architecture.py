@@ -18,11 +18,9 @@ ROOT = Path(__file__).resolve().parents[2]
 PACKAGE = ROOT / "tramwear_cli"
 ARCHITECTURE = (ROOT / "docs" / "architecture.md").read_text(encoding="utf-8")
 
-KNOWN_PRIVATE_IMPORTS = {
-    # linear evaluates the kernel's own equations; to become a public kernel entry point.
-    ("tramwear_cli.linear.evaluate", "tramwear_cli.simulation.kernel", "_accelerations"),
-    ("tramwear_cli.linear.evaluate", "tramwear_cli.simulation.kernel", "_load_rail_state"),
-}
+KNOWN_PRIVATE_IMPORTS: set[tuple[str, str, str]] = set()
+"""(importer, module, name) of private names allowed across packages: none (the linear layer
+uses the kernel's public entry points)."""
 
 
 def test_the_import_contracts_hold():

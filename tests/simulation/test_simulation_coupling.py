@@ -21,7 +21,7 @@ from tramwear_cli.scenario import load_scenario
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.runs import run
 from tramwear_cli.simulation.setup import kernel_inputs
-from tramwear_cli.simulation.steady import accelerations
+from tramwear_cli.linear.steady import accelerations
 from tramwear_cli.units.settle import static_estimate
 
 from helpers.wheel_on_rail import DROP_M, straight_inputs, wheel_contact

@@ -21,7 +21,7 @@ import numpy as np
 from numba import njit
 
 from tramwear_cli.simulation.bundles import excitation
-from tramwear_cli.simulation.kernel import (MAX_PATCHES, _accelerations, _load_rail_state, reset_workspace,
+from tramwear_cli.simulation.kernel import (MAX_PATCHES, accelerations_at, load_rail_state, reset_workspace,
                                            wheel_contact_kernel)
 from tramwear_cli.simulation.setup import KernelInputs
 
@@ -31,7 +31,7 @@ def evaluate_kernel(q, v, st, ex, pm, tables, ws):
     """Accelerations (``ws.acc``) and patches (``ws.patches``, with the wear of every
     running-surface patch) of the state (q, v) at t = 0 under the excitation ``ex``."""
     reset_workspace(ws)
-    _accelerations(q, v, 0.0, ws.acc, st, ex, pm, tables, True, ws)
+    accelerations_at(q, v, 0.0, ws.acc, st, ex, pm, tables, True, ws)
 
 
 _ENTRY: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
@@ -92,7 +92,7 @@ def wheel_harmonic_kernel(w, q0, v0, q_re, q_im, v_re, v_im, amplitude, order, p
                 sv += rim[r, i] * vp[i]
             disp[r] = sd
             vel[r] = sv
-        _load_rail_state(qp, vp, st, ws, w)  # the rail under the wheel, on an elastic track
+        load_rail_state(qp, vp, st, ws, w)  # the rail under the wheel, on an elastic track
         beta = phi / order if order != 0.0 else 0.0
         k_used = wheel_contact_kernel(w, disp, vel, beta, 1.0, st, ex, pm, tables, True, ws)
         if count == -2:

@@ -192,7 +192,7 @@ def wheel_contact_kernel(w, disp, vel, beta, ramp, st, ex, pm, tables, with_wear
     the full search). On an elastic track ``ws.rail_state[w]`` holds the displacement and
     velocity of the rail mass under the wheel, [y, z, dy/dt, dz/dt] (track frame; zeros on a
     rigid track): the search sees the rim relative to the displaced rail, and the creepages
-    and the penetration rate take the velocity relative to it (``_accelerations`` loads the
+    and the penetration rate take the velocity relative to it (``accelerations_at`` loads the
     rail mass with the reaction).
 
     Fills ``ws.patches[w, k, K_*]`` for every patch and ``ws.wrench`` (force and moment of
@@ -315,7 +315,7 @@ def wheel_contact_kernel(w, disp, vel, beta, ramp, st, ex, pm, tables, with_wear
 
 
 @njit(cache=True)
-def _load_rail_state(q, v, st, ws, w):
+def load_rail_state(q, v, st, ws, w):
     """Copy the displacement and velocity of the rail mass under wheel w (elastic track,
     ``track.elastic``) into ``ws.rail_state[w]``; nothing on a rigid track."""
     for c in range(2):
@@ -383,7 +383,7 @@ def add_rim_wrench(st, w, wrench, acc):
 
 
 @njit(cache=True)
-def _accelerations(q, v, t, acc, st, ex, pm, tables, with_wear, ws):
+def accelerations_at(q, v, t, acc, st, ex, pm, tables, with_wear, ws):
     """acc = M^-1 (f_const - K q - C v + contact) - extra_damping * v; fills the patches of
     every wheel (``ws.patches``) and their rolling angles ``ws.beta`` (rad) at time t."""
     structural_accelerations(q, v, acc, st, ex)
@@ -397,7 +397,7 @@ def _accelerations(q, v, t, acc, st, ex, pm, tables, with_wear, ws):
     for w in range(4):
         rim_motion(st, w, q, v, disp, vel)
         ws.beta[w] = pm.spin_rate * t + disp[4] - ex.spin_row0[w]
-        _load_rail_state(q, v, st, ws, w)
+        load_rail_state(q, v, st, ws, w)
         ws.n_patches[w] = wheel_contact_kernel(w, disp, vel, ws.beta[w], ramp, st, ex, pm, tables,
                                                with_wear, ws)
         add_rim_wrench(st, w, ws.wrench, acc)
@@ -443,7 +443,7 @@ def verlet_step(q, v, t, dt, st, ex, pm, tables, with_wear, ws):
         q[i] += dt * vh[i]
     for w in range(4):
         ws.beta_prev[w] = ws.beta[w]
-    _accelerations(q, vp, t, acc, st, ex, pm, tables, with_wear, ws)
+    accelerations_at(q, vp, t, acc, st, ex, pm, tables, with_wear, ws)
     for i in range(n):
         v[i] = vh[i] + 0.5 * dt * acc[i]
 
@@ -607,7 +607,7 @@ def integrate_kernel(q, v, t_start, n_steps, record_from_step, record_revolution
     block_len = max(1, pm.wear_every)
     evaluate_at = (block_len + 1) // 2 - 1   # position in the block whose step ends nearest its middle
 
-    _accelerations(q, v, t_start, ws.acc, st, ex, pm, tables, False, ws)
+    accelerations_at(q, v, t_start, ws.acc, st, ex, pm, tables, False, ws)
     status = STATUS_OK
     step = 0
     while step < n_steps:
@@ -633,8 +633,8 @@ def integrate_kernel(q, v, t_start, n_steps, record_from_step, record_revolution
 @njit(cache=True)
 def accelerations_kernel(q, v, st, ex, pm, tables, ws):
     """Accelerations ``ws.acc`` (written; also returned) of the state (q, v) at t = 0 (with
-    ``ex`` of no OOR: the residual of the steady-state equations, ``simulation.steady``);
+    ``ex`` of no OOR: the residual of the steady-state equations, ``linear.steady``);
     ``ws`` is reset first and holds the patches afterwards."""
     reset_workspace(ws)
-    _accelerations(q, v, 0.0, ws.acc, st, ex, pm, tables, False, ws)
+    accelerations_at(q, v, 0.0, ws.acc, st, ex, pm, tables, False, ws)
     return ws.acc

@@ -24,7 +24,7 @@ from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.kernel import MAX_PATCHES, N_SEARCH_FIELDS, F_A, F_B, search_contact_kernel
 from tramwear_cli.simulation.runs import RunOutput, recording_steps, run
 from tramwear_cli.simulation.setup import KernelInputs, kernel_inputs
-from tramwear_cli.simulation.steady import steady_state
+from tramwear_cli.linear.steady import steady_state
 from tramwear_cli.units.linear import case_arrays, is_linear
 from tramwear_cli.units.recipes import recording_run
 from tramwear_cli.units.state import SettledState
@@ -35,7 +35,7 @@ relaxation towards the curving state (it damps the ≈1 Hz car-body modes)."""
 
 RELAXATION_S = 0.3
 """Dynamic relaxation before Newton's method on the steady-state equations
-(``simulation.steady``) finds the steady state itself; ``solver.settle_s`` then runs the true
+(``linear.steady``) finds the steady state itself; ``solver.settle_s`` then runs the true
 dynamics from it (a check that the state is steady, and decay of what Newton left)."""
 
 NEWTON_ATTEMPTS = 16
