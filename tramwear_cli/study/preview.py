@@ -20,19 +20,19 @@ from tramwear_cli.scenario import Scenario
 from tramwear_cli.study.executor import pending_units, plan_units
 from tramwear_cli.study.store import ResultStore, UnitKey
 
-DEFAULT_UNIT_S = 4.2
-"""Wall time of one work unit without measurements: an r60 unit (≈ 1 s simulated, default
-solver: 24×12 FASTSIM grid) on one core of the 2-core development machine, idle (README,
-"Run time")."""
+DEFAULT_UNIT_S = 4.3
+"""Wall time of one work unit without measurements: the median r60 unit (≈ 1 s simulated,
+default solver) in a ``--jobs 2`` study on the 2-core development machine, idle (alone on one
+core a unit takes 3.1 s; two workers slow each other's steps by ≈ 25 %; README, "Run time")."""
 
-DEFAULT_SETTLE_S = 6.7
-"""Wall time of settling one case without measurements, on the same machine: relaxation,
-Newton's method with a central-difference Jacobian, the stability check, settling and the
-no-OOR baseline run (README, "Run time")."""
+DEFAULT_SETTLE_S = 7.9
+"""Wall time of settling one case without measurements, in the same study: relaxation,
+Newton's method, the stability check, the settle run and the no-OOR baseline run, beside
+the workers' first units (README, "Run time")."""
 
 START_UP_S = 3.0
 """Worker start-up with the compiled kernels cached (imports and loading them); the very
-first run on a machine compiles them instead (about 16 s)."""
+first run on a machine compiles them instead (about 50 s)."""
 
 
 @dataclass(frozen=True)
