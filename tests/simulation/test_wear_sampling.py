@@ -92,3 +92,11 @@ def test_a_force_grid_finer_than_the_wear_grid_is_refused(tmp_path):
     path.write_text("name: s\nbase:\n  solver:\n    fastsim_grid: [24, 12]\n    force_grid: [32, 12]\n")
     with pytest.raises(ScenarioError, match="force_grid .* is finer than fastsim_grid"):
         load_scenario(path)
+
+
+def test_a_block_cut_short_before_its_evaluation_wears_its_own_material():
+    """23 steps a block: 7200 steps end one step into a block, before its evaluation. A
+    constant depth must still wear every material point alike (no point twice, none skipped)."""
+    bins = _record(23, 12, 0.0, d1=0.0)
+    assert np.ptp(bins) < 1e-9 * np.mean(bins)
+    assert np.mean(bins) == pytest.approx(2 * 2e-9, rel=1e-9)

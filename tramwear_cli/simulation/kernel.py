@@ -494,6 +494,10 @@ def _lay_wear_block(wear_bins, rec, w, start, lo, hi, beta_end):
     block_start = rec.block_state[w, 0]
     offset = rec.block_state[w, 1] - block_start
     centring = offset - 0.5 * (beta_end - block_start)
+    if offset < 0.0:
+        # A block cut short by the end of the recording before its own evaluation: the
+        # previous block's wear is laid over this block's material, not again over its own.
+        centring = 0.0
     for k in range(rec.hold_count[w]):
         shift = rec.wear_hold[w, k, 1] + centring
         accumulate_arc_kernel(wear_bins[w], start + lo + shift, start + hi + shift, rec.wear_hold[w, k, 0])
@@ -537,7 +541,7 @@ def record_step(ws, rec, target, block_pos, block_len, evaluated):
             rec.block_state[w, 1] = beta[w]
         if block_pos == block_len - 1 or done:
             # The block ends here (or the recording does, mid-block: a block cut short before
-            # its evaluation keeps the previous block's, one block in thousands).
+            # its evaluation takes the previous block's, one block in thousands).
             block_lo = rec.block_state[w, 0] - record_state[w, 0]
             if hi > block_lo:
                 _lay_wear_block(wear_bins, rec, w, record_state[w, 0], block_lo, hi, beta[w])
