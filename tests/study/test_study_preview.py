@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import pytest
 
 from tramwear_cli.scenario import load_scenario
-from tramwear_cli.study.preview import (DEFAULT_SETTLE_S, DEFAULT_UNIT_S, START_UP_S, Costs, dry_run_lines,
-                                        estimate_wall_s, measured_costs)
+from tramwear_cli.study.preview import (DEFAULT_SETTLE_S, DEFAULT_UNIT_S, START_UP_S, Costs, _duration,
+                                        dry_run_lines, estimate_wall_s, measured_costs)
 from tramwear_cli.study.store import ResultStore
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -37,6 +36,6 @@ def test_dry_run_names_what_it_would_do_and_runs_nothing(tmp_path):
     n_units = len(scenario.cases()) * len(scenario.cases()[0].orders) * len(scenario.cases()[0].wheels)
     assert f"to run: {n_units} units" in "\n".join(lines)
     expected = estimate_wall_s(n_units, len(scenario.cases()), 2, Costs(DEFAULT_UNIT_S, DEFAULT_SETTLE_S, 0, 0))
-    assert any("estimated wall time" in line for line in lines) and math.isfinite(expected)
+    assert any(line.startswith(f"estimated wall time: {_duration(expected)} on 2 worker(s)") for line in lines)
     assert lines[-1] == "nothing was run (--dry-run)"
     assert not store.root.exists()

@@ -121,7 +121,7 @@ def creep_forces(pm, a, b, normal, xi_x, xi_y, phi, need_fields, ws):
     fields of the wear grid in ``ws`` (``creep_fastsim``)."""
     G = pm.shear_modulus
     V = pm.speed
-    c11, c22, c23, c33 = kalker_coefficients_kernel(a / b, pm.poisson)
+    c11, c22, c23, _ = kalker_coefficients_kernel(a / b, pm.poisson)
     if pm.friction_method == FASTSIM_FORCES:
         return creep_fastsim(need_fields, pm, a, b, normal, G, c11, c22, c23, pm.mu0, pm.fric_A, pm.fric_B, V,
                              1.0, xi_x, xi_y, phi, ws)
