@@ -12,9 +12,8 @@ base:
   vehicle:    {flexibility: D, axle_stiffness_factor: 1.0, wheelset: irw}
   contact:    {friction: I, wheel_profile: baseline, rail_profile: ri60n}
   excitation: {orders: 1-45, amplitude_m: 1.0e-6, wheels: [front_outer, front_inner]}
-  # The integrator's stability limit falls with the speed (docs/simulation.md): with the
-  # Maxwell-chain rubber and contact damping the 10 km/h case needs 2.4e-5 s (it fails its
-  # settling check at 3e-5 s), so the whole sweep runs at that step (1.7x the default's steps).
-  solver:     {time_step_s: 2.4e-5}
+  # The integrator's stability limit falls with the speed (docs/simulation.md); each speed
+  # takes its own step (solver.time_step_s: auto, the default): 2.4e-5 s at 10 km/h up to
+  # 8e-5 s at 40 km/h.
 sweep:
   operation.speed_kmh: [10, 15, 20, 25, 30, 35, 40]

@@ -103,6 +103,12 @@ def run_unit(case: dict, settled: SettledState, wheel: str, orders: list[int]) -
     return unit_rows(case, settled, unit_runs(case, settled, wheel, orders))
 
 
+def _time_step(case: dict) -> float:
+    """The case's step; ``auto`` as the real work functions take it at R = 60 m."""
+    dt = case["solver"]["time_step_s"]
+    return 5.1e-5 if dt == "auto" else float(dt)
+
+
 def unit_rows(case: dict, settled: SettledState, runs: pd.DataFrame) -> pd.DataFrame:
     """The rows need the baseline (the real ones subtract it); the synthetic ones carry none."""
     assert settled.case_id == case["case_id"] and settled.baseline is not None
@@ -148,7 +154,7 @@ def unit_runs(case: dict, settled: SettledState, wheel: str, orders: list[int]) 
                     normal_force_mean_n=46e3, normal_force_min_n=40e3, normal_force_max_n=52e3,
                     creepage_x_mean=1e-4, creepage_y_mean=5e-3, spin_mean_1pm=0.1,
                     patches_mean=1.5, patches_max=2.0, revolutions=case["solver"]["revolutions"],
-                    time_step_s=case["solver"]["time_step_s"], settle_residual_rate=1e-8,
+                    time_step_s=_time_step(case), settle_residual_rate=1e-8,
                     sim_time_s=1.0, wall_time_s=0.01, method="time",
                 )
             )

@@ -1,10 +1,13 @@
 """Stability limit of the explicit integrator (linear.stability) against the analytic
 limits of the scheme, and the case check of settle_case."""
 
+import re
+
 import numpy as np
 import pytest
 
-from tramwear_cli.linear.stability import is_stable, spectral_radius, stability_limit, step_matrix
+from tramwear_cli.linear.stability import (AUTO_TIME_STEP_MAX_S, auto_time_step, is_stable, spectral_radius,
+                                           stability_limit, step_matrix)
 from tramwear_cli.scenario import load_scenario
 from tramwear_cli.units.settle import SimulationFailure, settle_case
 
@@ -32,13 +35,28 @@ def test_damper_limit_is_gamma_dt_one():
     assert is_stable(a_q, a_v, 0.99 / gamma) and not is_stable(a_q, a_v, 1.01 / gamma)
 
 
-def test_case_beyond_the_limit_fails_with_the_limit_in_the_reason():
-    """At 10 km/h the creep damping puts the limit below the default step; the case fails
-    before any unit runs, naming the limit and what to set."""
-    case = load_scenario("scenarios/r60.yaml", overrides=[
-        "operation.speed_kmh=10", "operation.lateral_acceleration_mps2=null"]).cases()[0].to_dict()
-    with pytest.raises(SimulationFailure, match=r"stability limit of 3(\.\d)?e-05 s.*set solver\.time_step_s"):
+def test_auto_step_is_the_fraction_of_the_damper_limit_within_the_cap():
+    """``auto`` on the damper above: 0.8 of its analytic limit 1/γ (bisected to 2 %, rounded
+    down to two digits), and the cap where the limit is longer than the cap / 0.8."""
+    for gamma in (3.0e4, 1.7e4):
+        a_q, a_v = np.zeros((1, 1)), np.array([[-gamma]])
+        dt = auto_time_step(a_q, a_v)
+        assert 0.8 * 0.98 / gamma - 10.0 ** (np.floor(np.log10(dt)) - 1) <= dt <= 0.8 / gamma
+        assert dt == float(f"{dt:.2g}")                   # two significant digits
+    assert auto_time_step(np.zeros((1, 1)), np.array([[-1.0e3]])) == AUTO_TIME_STEP_MAX_S
+
+
+def test_case_beyond_the_limit_fails_and_auto_takes_a_step_below_it():
+    """At 10 km/h the creep damping puts the limit (3e-5 s) below 4e-5 s: with that step given the
+    case fails before any unit runs, naming the limit and what to set; with ``auto`` (the
+    default) the case settles with 0.8 of the limit."""
+    overrides = ["operation.speed_kmh=10", "operation.lateral_acceleration_mps2=null"]
+    case = load_scenario("scenarios/r60.yaml", overrides=overrides + ["solver.time_step_s=4e-5"]).cases()[0].to_dict()
+    with pytest.raises(SimulationFailure, match=r"stability limit of (3(\.\d)?e-05) s.*set solver\.time_step_s") as failure:
         settle_case(case)
+    limit = float(re.search(r"limit of (\S+) s", str(failure.value)).group(1))
+    auto = settle_case(load_scenario("scenarios/r60.yaml", overrides=overrides).cases()[0].to_dict(), baseline=False)
+    assert 0.8 * 0.97 * limit <= auto.time_step_s <= 0.8 * 1.03 * limit
 
 
 def test_physical_growth_is_told_apart_from_numerical_instability():

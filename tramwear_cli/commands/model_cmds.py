@@ -165,11 +165,10 @@ def case_contact(case: CaseModel, case_id: str = "", parameters: Optional[dict[s
     every wheel's patches, the angles of attack of the axle bridges and the force balance."""
     from tramwear_cli.simulation.contact_plot import wheel_placements
     from tramwear_cli.units.inspect import angles_of_attack_mrad, force_balance, patch_table
-    from tramwear_cli.simulation.setup import kernel_inputs
     from tramwear_cli.units.settle import settle_case
 
-    inputs = kernel_inputs(case)
     settled = settle_case(case)
+    inputs = settled.inputs(case)
     return {
         "case_id": case_id,
         "parameters": dict(parameters or {}),

@@ -36,6 +36,16 @@ from tramwear_cli.simulation.setup import KernelInputs
 STABLE_RADIUS_TOL = 1.0e-6
 """Spectral radius above 1 + this is unstable (rounding leaves the neutral modes at 1 ± 1e-9)."""
 
+AUTO_TIME_STEP_MAX_S = 8.0e-5
+"""Longest step ``solver.time_step_s: auto`` takes (s): the longest at which E was measured to
+stay within 0.1 % of max |E| of dt = 1e-5 s (R = 60 m, configuration D, both front wheels,
+docs/simulation.md "Integrator"); the Hertz contact of the rims (600–900 Hz) is then resolved
+with ω dt ≤ 0.45."""
+
+AUTO_TIME_STEP_SAFETY = 0.8
+"""``auto`` takes this fraction of the stability limit at the settled state: the OOR and the
+transient move the contact a little away from the state the limit was computed at."""
+
 def linearise(inputs: KernelInputs, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``(A_q, A_v)``: Jacobians of the accelerations with respect to q and v at (q, v), by
     the linear layer (``linear.jacobian``: one linearisation for modes, stability and the
@@ -76,6 +86,21 @@ def growth_rate(a_q: np.ndarray, a_v: np.ndarray, s: np.ndarray | None = None) -
 def is_stable(a_q: np.ndarray, a_v: np.ndarray, dt: float, sigma: float = 0.0) -> bool:
     """True if the step adds no growth to the system's own (``sigma`` from :func:`growth_rate`)."""
     return spectral_radius(a_q, a_v, dt) <= math.exp(max(sigma, 0.0) * dt) + STABLE_RADIUS_TOL
+
+
+def auto_time_step(a_q: np.ndarray, a_v: np.ndarray, sigma: float = 0.0,
+                   longest: float = AUTO_TIME_STEP_MAX_S, safety: float = AUTO_TIME_STEP_SAFETY) -> float:
+    """The step (s) of ``solver.time_step_s: auto`` at a settled state with Jacobians
+    ``(a_q, a_v)``: ``safety`` times the stability limit, at most ``longest``, rounded down to
+    two significant digits (so that it prints as it is used)."""
+    if is_stable(a_q, a_v, longest / safety, sigma):
+        return longest
+    limit = stability_limit(a_q, a_v, longest / safety, sigma, rel_tol=0.02)
+    if limit <= 0.0:
+        raise ValueError("no stable time step: the scheme is unstable at any step")
+    dt = safety * limit
+    exponent = math.floor(math.log10(dt)) - 1
+    return float(f"{math.floor(dt / 10.0 ** exponent)}e{exponent}")   # e.g. 6.6e-05, not 6.599…e-05
 
 
 def stability_limit(a_q: np.ndarray, a_v: np.ndarray, dt_unstable: float, sigma: float = 0.0,

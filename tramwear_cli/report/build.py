@@ -204,6 +204,14 @@ def _run_summary(study: Study) -> str:
     return ". ".join(parts) + "."
 
 
+def _time_step_text(study: Study, case_id: str, setting) -> str:
+    """The case's step as run (the unit rows' ``time_step_s``), and ``auto`` if chosen so."""
+    steps = study.rows.loc[(study.rows["case_id"] == case_id) & (study.rows["time_step_s"] > 0), "time_step_s"]
+    if steps.empty:
+        return "dt auto" if setting == "auto" else f"dt {float(setting):g} s"
+    return f"dt {steps.iloc[0]:g} s" + (" (auto)" if setting == "auto" else "")
+
+
 def _cases_table(study: Study) -> Table:
     rows = []
     for case_id, case, label in zip(study.cases["case_id"], study.cases["case"], study.cases["label"]):
@@ -215,7 +223,7 @@ def _cases_table(study: Study) -> Table:
             case["vehicle"]["flexibility"], case["vehicle"]["wheelset"], f"{case['vehicle']['axle_stiffness_factor']:g}",
             case["contact"]["friction"], Path(str(case["contact"]["wheel_profile"])).name,
             ", ".join(case["excitation"]["wheels"]), _orders_text(orders),
-            f"dt {case['solver']['time_step_s']:g} s, {case['solver']['revolutions']} rev.",
+            f"{_time_step_text(study, case_id, case['solver']['time_step_s'])}, {case['solver']['revolutions']} rev.",
         ])
     return Table(["case", "id", "track", "v (km/h)", "config.", "wheelset", "c_eff", "friction", "wheel profile",
                   "excited wheels", "orders", "solver"], rows, caption="Cases")

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal, Mapping, Optional
 
-from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, model_validator
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, PlainValidator, model_validator
 
 from tramwear_cli.choices import check_choice
 from tramwear_cli.scenario.orders import parse_orders
@@ -39,6 +39,24 @@ def _no_bool(value: object) -> object:
 
 Number = Annotated[float, BeforeValidator(_no_bool)]
 Integer = Annotated[int, BeforeValidator(_no_bool)]
+
+MAX_TIME_STEP_S = 1.0e-3
+
+
+def _time_step(value: object) -> float | str:
+    """``auto`` or a step in (0, 1e-3] s."""
+    if value == "auto":
+        return "auto"
+    try:
+        dt = float(_no_bool(value))
+    except (TypeError, ValueError):
+        raise ValueError(f"expected a time step in seconds or 'auto', got {value!r}") from None
+    if not 0.0 < dt <= MAX_TIME_STEP_S:
+        raise ValueError(f"a time step must be above 0 and at most {MAX_TIME_STEP_S:g} s (or 'auto'), got {value!r}")
+    return dt
+
+
+TimeStep = Annotated[float | Literal["auto"], PlainValidator(_time_step)]
 
 
 def _orders(value: object) -> list[int]:
@@ -162,10 +180,13 @@ class SolverModel(_Section):
     """Numerical settings. Defaults chosen by the convergence study of the simulation layer
     (benchmarks/convergence.py, R = 60 m case D; figures in docs/simulation.md)."""
 
-    time_step_s: Number = Field(4.0e-5, gt=0.0, le=1.0e-3)
-    """Integrator time step (s). At R = 60 m E changes by 0.1 % of max |E| from 1e-5 to 8e-5 s;
-    the stability limit is checked per case (6.4e-5 s at 22.5 km/h for configuration D,
-    2.4e-5 s at 10 km/h: it falls with the speed) and a case beyond it fails with the limit in its reason."""
+    time_step_s: TimeStep = "auto"
+    """Integrator time step (s), or ``auto`` (default): per case, 0.8 of the explicit scheme's
+    stability limit at the settled state, at most 8e-5 s (``linear.stability.auto_time_step``;
+    the step taken is in every unit row, ``time_step_s``). The limit falls with the speed
+    (6.4e-5 s at R = 60 m, 22.5 km/h, configuration D: auto takes 5.1e-5 s; 2.4e-5 s at 10 km/h);
+    at R = 60 m E changes by 0.1 % of max |E| from 1e-5 to 8e-5 s. A number is taken as it is,
+    and a case whose number is beyond its limit fails with the limit in its reason."""
     fastsim_grid: tuple[Annotated[Integer, Field(ge=2, le=100)], Annotated[Integer, Field(ge=2, le=100)]] = (24, 12)
     """FASTSIM elements [nx along the rolling direction, ny across]. The front outer wheel's
     flange-root patch (7 × 1.5 mm, Jendel's seizure zone in its centre) sets it: at R = 60 m

@@ -44,6 +44,11 @@ refined between samples, so 0.25 mm resolves even the ≈1 mm wide flange patch.
 LOSS_OF_CONTACT_S = 0.02
 """A wheel without any contact for longer than this ends the run (loss of contact)."""
 
+SETTLING_TIME_STEP_S = 4.0e-5
+"""The step with which a case of ``solver.time_step_s: auto`` is settled, before its own step
+is known (``units.settle``). The steady state itself does not depend on it (Newton's method
+solves the steady-state equations); settling then continues at the case's own step."""
+
 
 def wear_every_steps(wear_sample_mm: float, speed_mps: float, time_step_s: float) -> int:
     """Steps per wear evaluation: as many as roll at most ``wear_sample_mm`` (at least one)."""
@@ -71,10 +76,20 @@ class KernelInputs:
     revolutions: int
     settle_s: float
     transient_s: float
+    auto_time_step: bool = False
+    wear_sample_mm: float = 0.0
 
     @property
     def dt(self) -> float:
         return float(self.params.dt)
+
+    def at_time_step(self, dt: float) -> "KernelInputs":
+        """These inputs with the integrator step ``dt`` (s) (and the wear's sampling in steps
+        that goes with it); the same object if the step is already ``dt``."""
+        if dt == self.dt:
+            return self
+        every = wear_every_steps(self.wear_sample_mm, float(self.params.speed), dt)
+        return dataclasses.replace(self, params=self.params._replace(dt=float(dt), wear_every=every))
 
     @property
     def spin_row(self) -> np.ndarray:
@@ -126,6 +141,8 @@ def _kernel_inputs(track, operation, vehicle, contact, solver, params: TramParam
     tables = contact_tables(wheel_profile, load_rail_profile(contact.rail_profile), r0=model.r0)
     nx, ny = (int(v) for v in solver.fastsim_grid)
     force_nx, force_ny = (nx, ny) if solver.force_grid is None else (int(v) for v in solver.force_grid)
+    auto_step = solver.time_step_s == "auto"
+    dt = SETTLING_TIME_STEP_S if auto_step else float(solver.time_step_s)
 
     polach = friction.method == "polach"
     flank = flank_angle_rad(wheel_profile)   # of the case's wheel (70° on the parametric ones)
@@ -135,14 +152,14 @@ def _kernel_inputs(track, operation, vehicle, contact, solver, params: TramParam
         mu0=float(friction.mu0), fric_A=float(friction.A), fric_B=float(friction.B),
         polach_kA=float(friction.kA) if polach else 0.0, polach_kS=float(friction.kS) if polach else 0.0,
         friction_method=L.POLACH_FORCES if polach else L.FASTSIM_FORCES,
-        hardness=float(DEFAULT_HARDNESS_PA), dt=float(solver.time_step_s),
+        hardness=float(DEFAULT_HARDNESS_PA), dt=dt,
         nadal_limit=nadal_limit(flank, friction.mu0), climb_distance=CLIMB_DISTANCE_M,
         loss_time=LOSS_OF_CONTACT_S,
         # Nadal's limit at the flank angle; the running surface (tread and flange root) up to 5°
         # below it: flank wear is not laid on the circumference (profiles.regions, docs/contact.md §1.4).
         running_max_angle=float(running_surface_max_angle_rad(flank)),
         wear=simulation_wear_map(contact).as_array(), nx=nx, ny=ny, force_nx=force_nx, force_ny=force_ny,
-        wear_every=wear_every_steps(solver.wear_sample_mm, speed, float(solver.time_step_s)))
+        wear_every=wear_every_steps(solver.wear_sample_mm, speed, dt))
 
     return KernelInputs(
         model=model,
@@ -154,6 +171,8 @@ def _kernel_inputs(track, operation, vehicle, contact, solver, params: TramParam
         revolutions=int(solver.revolutions),
         settle_s=float(solver.settle_s),
         transient_s=float(solver.transient_s),
+        auto_time_step=auto_step,
+        wear_sample_mm=float(solver.wear_sample_mm),
     )
 
 

@@ -23,7 +23,7 @@ from tramwear_cli.linear.transient import transient_s as unit_transient_s
 from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.runs import RunOutput, recording_steps, run
-from tramwear_cli.simulation.setup import KernelInputs, kernel_inputs
+from tramwear_cli.simulation.setup import KernelInputs
 from tramwear_cli.wheels import WHEELS
 from tramwear_cli.units.linear import is_linear, linear_rows, linearisation_from
 from tramwear_cli.units.state import SettledState
@@ -46,7 +46,7 @@ def spectrum_run(case: CaseModel | dict, settled: SettledState, amplitudes_m, or
     """The recording run with an arbitrary OOR on the wheels: (4, m) amplitudes (m), orders
     and phases (rad), Δr_w(β) = Σ_k A_wk cos(θ_wk β + φ_wk). One harmonic of phase 0 on one
     wheel reproduces that order's ETC unit bit for bit (tests/simulation/test_oor_kernel.py)."""
-    inputs = kernel_inputs(case)
+    inputs = settled.inputs(case)
     harmonics = tuple(np.ascontiguousarray(np.atleast_2d(a), dtype=np.float64) for a in (amplitudes_m, orders, phases_rad))
     return recording_run(inputs, settled.q, settled.v, harmonics=harmonics)
 
@@ -57,7 +57,7 @@ def oor_wear(case: CaseModel | dict, settled: SettledState, amplitudes_m, orders
     given (4,) amplitudes (m) and orders on the wheels at once (e.g. for superposition).
     ``transient`` (s): a longer wait before recording than ``solver.transient_s``; the
     baseline's own window is the same in every case (no OOR, a steady state)."""
-    inputs = kernel_inputs(case)
+    inputs = settled.inputs(case)
     out = recording_run(inputs, settled.q, settled.v, np.asarray(amplitudes_m, dtype=float),
                         np.asarray(orders, dtype=float), transient)
     return out.wear_per_revolution() - settled.baseline_wear, out
@@ -102,7 +102,7 @@ def unit_runs(case: CaseModel | dict, settled: SettledState, wheel: str, orders)
     """The OOR runs of ``orders`` on the excited ``wheel`` from the settled state; they need
     neither the baseline nor each other (``unit_rows`` makes the rows)."""
     case = CaseModel.from_resolved(case)
-    inputs = kernel_inputs(case)
+    inputs = settled.inputs(case)
     if is_linear(case):
         lin = linearisation_from(settled.linear, inputs.model.dof_labels)
         return UnitRuns(wheel, rows=linear_rows(lin, inputs, case, wheel, orders, settled.residual_rate))

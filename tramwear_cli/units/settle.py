@@ -18,7 +18,7 @@ from threadpoolctl import threadpool_limits  # one BLAS thread: same bits in eve
 
 from tramwear_cli.contact.hertz import hertz_from_force_kernel
 from tramwear_cli.linear.jacobian import PatchMismatch, linearise_state
-from tramwear_cli.linear.stability import eigenvalues, growth_rate, is_stable, linearise, stability_limit
+from tramwear_cli.linear.stability import auto_time_step, eigenvalues, growth_rate, is_stable, linearise, stability_limit
 from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.kernel import MAX_PATCHES, N_SEARCH_FIELDS, F_A, F_B, search_contact_kernel
@@ -109,7 +109,8 @@ def settle_case(case: CaseModel | dict, baseline: bool = True) -> SettledState:
             lin = linearise_state(inputs, q, v)
         except PatchMismatch as exc:
             raise SimulationFailure(f"linearisation: {exc}; use solver.method: time") from exc
-    mode_f, mode_sigma = _check_stability(inputs, q, v, steady, None if lin is None else (lin.A_q, lin.A_v))
+    mode_f, mode_sigma, dt = _check_stability(inputs, q, v, steady, None if lin is None else (lin.A_q, lin.A_v))
+    inputs = inputs.at_time_step(dt)
     n_dynamic = max(1, int(round(inputs.settle_s / inputs.dt)))
     settled = run(inputs, q, v, n_dynamic)
     _check(settled, "settling")
@@ -119,7 +120,7 @@ def settle_case(case: CaseModel | dict, baseline: bool = True) -> SettledState:
         baseline_wear=None, baseline_stats=None,
         patches=settled.patches, n_patches=settled.n_patches, residual_rate=residual,
         wall_time_s=time.perf_counter() - t0, mode_frequency_hz=mode_f, mode_growth_1ps=mode_sigma,
-        linear=case_arrays(lin, case, inputs) if lin is not None else {})
+        linear=case_arrays(lin, case, inputs) if lin is not None else {}, time_step_s=inputs.dt)
     return run_baseline(case, state) if baseline else state
 
 
@@ -129,7 +130,7 @@ def run_baseline(case: CaseModel | dict, state: SettledState) -> SettledState:
     recording run from the settled state (zeros for ``solver.method: linear``, whose rows
     come from the linearisation instead). Its wall time is added to the state's."""
     t0 = time.perf_counter()
-    inputs = kernel_inputs(case)
+    inputs = state.inputs(case)
     if is_linear(case):
         wear, stats = np.zeros((4, inputs.n_bins)), np.zeros((4, L.S_SIZE))
     else:
@@ -162,15 +163,17 @@ def steady_curving_state(inputs: KernelInputs) -> tuple[np.ndarray, np.ndarray, 
 
 
 def _check_stability(inputs: KernelInputs, q: np.ndarray, v: np.ndarray, steady: bool,
-                     jacobians: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
+                     jacobians: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray, float]:
     """Fail the case if its state is dynamically unstable (a mode growing by more than a
     factor e over settling and one unit's run), or if the time step is beyond the explicit
     integrator's stability limit there (``linear.stability``): past the limit the run
     would not blow up but carry a numerical limit cycle into the wear. ``steady``: Newton's
     method reached the steady state (else q, v is the relaxed state). Returns the
     frequencies (Hz) and growth rates (1/s) of the linearised system's modes (for the
-    transient of each unit, ``linear.transient``). ``jacobians``: (A_q, A_v) at (q, v) if
-    already computed."""
+    transient of each unit, ``linear.transient``) and the case's time step (s): the given
+    one, or for ``solver.time_step_s: auto`` the one chosen from the limit here
+    (``linear.stability.auto_time_step``). ``jacobians``: (A_q, A_v) at (q, v) if already
+    computed."""
     a_q, a_v = linearise(inputs, q, v) if jacobians is None else jacobians
     s = eigenvalues(a_q, a_v)
     sigma, freq = growth_rate(a_q, a_v, s)
@@ -183,13 +186,16 @@ def _check_stability(inputs: KernelInputs, q: np.ndarray, v: np.ndarray, steady:
         raise SimulationFailure(
             f"{where}: a {freq:.0f} Hz mode grows at {sigma:.3g} 1/s (self-excited vibration); the "
             f"ETC needs a stable state to linearise about")
+    modes = np.abs(s) / (2 * np.pi), s.real
+    if inputs.auto_time_step:
+        return (*modes, auto_time_step(a_q, a_v, sigma))
     if is_stable(a_q, a_v, inputs.dt, sigma):
-        return np.abs(s) / (2 * np.pi), s.real
+        return (*modes, inputs.dt)
     limit = stability_limit(a_q, a_v, inputs.dt, sigma)
     raise SimulationFailure(
         f"solver.time_step_s = {inputs.dt:g} s is beyond this case's stability limit of "
         f"{limit:.2g} s (explicit integration of the creep forces, whose damping grows as the "
-        f"speed falls); set solver.time_step_s to {0.8 * limit:.2g} s or less")
+        f"speed falls); set solver.time_step_s to {0.8 * limit:.2g} s or less, or to auto")
 
 
 def _check(out: RunOutput, stage: str) -> None:

@@ -14,6 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
+from tramwear_cli.scenario.schema import CaseModel
+from tramwear_cli.simulation.setup import KernelInputs, kernel_inputs
+
 
 @dataclass(eq=False)
 class SettledState:
@@ -33,6 +36,13 @@ class SettledState:
     mode_growth_1ps: np.ndarray = field(default_factory=lambda: np.zeros(0))    # (linear.modes)
     linear: dict = field(default_factory=dict)   # solver.method linear: ``units.linear.case_arrays``
     info: dict = field(default_factory=dict)
+    time_step_s: float = 0.0   # the step settling ended with (``solver.time_step_s: auto``); 0: unknown
+
+    def inputs(self, case: CaseModel | dict) -> KernelInputs:
+        """The kernel inputs of ``case`` (the case this state was settled from) at the step
+        it was settled with: what every run from this state integrates with."""
+        inputs = kernel_inputs(case)
+        return inputs.at_time_step(self.time_step_s) if self.time_step_s > 0.0 else inputs
 
     def save(self, path: Path) -> None:
         if self.baseline_wear is None:
@@ -44,6 +54,7 @@ class SettledState:
                  patches=self.patches, n_patches=self.n_patches,
                  residual_rate=np.array(self.residual_rate), wall_time_s=np.array(self.wall_time_s),
                  mode_frequency_hz=self.mode_frequency_hz, mode_growth_1ps=self.mode_growth_1ps,
+                 time_step_s=np.array(self.time_step_s),
                  **{f"linear.{k}": a for k, a in self.linear.items()})
         tmp.replace(path)
 
@@ -56,4 +67,5 @@ class SettledState:
                        residual_rate=float(d["residual_rate"]), wall_time_s=float(d["wall_time_s"]),
                        mode_frequency_hz=d["mode_frequency_hz"] if "mode_frequency_hz" in d else np.zeros(0),
                        mode_growth_1ps=d["mode_growth_1ps"] if "mode_growth_1ps" in d else np.zeros(0),
-                       linear={k[7:]: d[k] for k in d.files if k.startswith("linear.")})
+                       linear={k[7:]: d[k] for k in d.files if k.startswith("linear.")},
+                       time_step_s=float(d["time_step_s"]) if "time_step_s" in d else 0.0)
