@@ -9,9 +9,10 @@ import pytest
 from tramwear_cli.scenario import ScenarioError, scenario_from_dict
 from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.simulation.setup import simulation_wear_map
-from tramwear_cli.wear.kth import DEFAULT_HARDNESS_PA as H
-from tramwear_cli.wear.kth import DEFAULT_WEAR_MAP, wear_coefficient
+from tramwear_cli.wear.coefficient import wear_coefficient
 from tramwear_cli.wear.map_file import WearMapFileError, read_wear_map_file
+from tramwear_cli.wear.wear_map import DEFAULT_HARDNESS_PA as H
+from tramwear_cli.wear.wear_map import DEFAULT_WEAR_MAP
 
 ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
 JENDEL_FILE = ROOT / "examples" / "wear_maps" / "jendel_steps.txt"

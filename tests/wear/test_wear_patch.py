@@ -172,7 +172,7 @@ def _strip_arrays(nx, xb):
 def _exact_depth(xb, params):
     """∫ k(p, v) p v / (V H) dx over the sliding part of the strip (scipy quad)."""
     quad = pytest.importorskip("scipy.integrate").quad
-    from tramwear_cli.wear.kth import wear_coefficient_params_kernel
+    from tramwear_cli.wear.coefficient import wear_coefficient_params_kernel
 
     def f(x):
         pr = P0_M * (1 - x * x / A_M ** 2)
@@ -273,7 +273,7 @@ def _seizure_patch(nx, ny, a=7e-3, b=1.5e-3, peak=1.03 * H, vs=0.26):
 def _exact_seizure_depth(a=7e-3, b=1.5e-3, peak=1.03 * H, vs=0.26):
     """Width-averaged depth (1/2b) ∫∫ k(p) p vs / (V H) dx dy over the ellipse (scipy)."""
     integrate = pytest.importorskip("scipy.integrate")
-    from tramwear_cli.wear.kth import wear_coefficient_params_kernel
+    from tramwear_cli.wear.coefficient import wear_coefficient_params_kernel
 
     def along(u):
         half = a * math.sqrt(1 - u * u)

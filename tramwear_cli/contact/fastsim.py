@@ -36,7 +36,7 @@ the stick/slip boundary, where the traction bound decides the slip zone.
 
 Outputs per element (strip-major, ``k = j*nx + i``): p (Pa), q = |traction| (Pa),
 vs = slip velocity V|s| (m/s; the backward difference over the march step that ends at the
-element centre, so second-order accurate at the step's midpoint: wear.kth integrates it
+element centre, so second-order accurate at the step's midpoint: wear.quadrature integrates it
 that way), slip flag (1/0), dx (m), xc (m, forward). Forces on the
 wheel: ``fx = -sum qx dA``, ``fy = -sum qy dA``, ``mz = -sum (x qy - y qx) dA`` (N, N m).
 """

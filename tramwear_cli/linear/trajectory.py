@@ -1,7 +1,7 @@
 """Patch outputs along the harmonic trajectory: the first harmonic of the kernel's own outputs.
 
 The wear position of a patch (``x_wear``: the wear-weighted mean over the strips of where
-each strip's wear density peaks, ``wear.kth``) is continuous but not differentiable where
+each strip's wear density peaks, ``wear.peak``) is continuous but not differentiable where
 the peak moves from one element or kind of interval to another. On the front outer wheel in
 flange-root contact at R = 60 m the settled state sits at such a point: the derivatives of
 ``x_wear`` along single coordinates exist, but they do not add up to its derivative along

@@ -134,7 +134,7 @@ class ContactModel(_Section):
     rail_profile: str = "ri60n"
     """``ri60n`` or a profile file path (checked by the loader)."""
     wear_map: str = "jendel"
-    """``jendel`` (the built-in map, ``wear.kth.WearMap``) or a wear-map file path
+    """``jendel`` (the built-in map, ``wear.wear_map.WearMap``) or a wear-map file path
     (``wear.map_file``; checked by the loader)."""
     wear_map_velocity_ramp_mps: Number = Field(0.1, ge=0.0, le=10.0)
     """Full width (m/s) of the smooth ramps that replace the sliding-velocity steps of a

@@ -105,7 +105,7 @@ class Params(NamedTuple):
     climb_distance: float   # running distance over which Y/Q is averaged for the climb check, m
     loss_time: float        # time without any contact at a wheel that ends the run, s
     running_max_angle: float  # largest contact angle of the running surface (tread + root), rad
-    wear: np.ndarray        # KTH wear map (``wear.kth.WearMap.as_array``)
+    wear: np.ndarray        # KTH wear map (``wear.wear_map.WearMap.as_array``)
     nx: int                 # FASTSIM elements along the rolling direction, for the wear
     ny: int                 # and across (``solver.fastsim_grid``)
     force_nx: int           # FASTSIM grid of the creep forces (``solver.force_grid``;

@@ -29,7 +29,7 @@ from tramwear_cli.simulation.vehicle_case import model_from_case
 from tramwear_cli.vehicle import DEFAULT_PARAMETERS, WHEELS, TramParameters, VehicleModel
 from tramwear_cli.materials import STEEL_CONTACT_MODULUS_PA, STEEL_POISSON, STEEL_SHEAR_MODULUS_PA
 from tramwear_cli.wear import DEFAULT_HARDNESS_PA
-from tramwear_cli.wear.kth import DEFAULT_WEAR_MAP, TableWearMap, WearMap
+from tramwear_cli.wear.wear_map import DEFAULT_WEAR_MAP, TableWearMap, WearMap
 from tramwear_cli.wear.map_file import read_wear_map_file
 
 CLIMB_DISTANCE_M = 2.0
@@ -90,7 +90,7 @@ a 1 µm OOR; with the discontinuous map an element near a region boundary jumps 
 of 10–100 under that perturbation, and E stops being linear in the amplitude (measured:
 E at order 17 changed sign between A0 = 1 µm and 2 µm). With these ramps E at 1 and 2 µm
 agrees to < 0.1 % (benchmarks/convergence.py --amplitude-ratio 2). The ramps keep the map's
-mean across each boundary (``wear.kth.WearMap``)."""
+mean across each boundary (``wear.wear_map.WearMap``)."""
 
 
 def simulation_wear_map(contact=None) -> WearMap | TableWearMap:

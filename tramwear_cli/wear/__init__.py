@@ -7,19 +7,14 @@ from tramwear_cli.wear.circumferential import (
     accumulate_arc_kernel,
     bin_centres_rad,
 )
-from tramwear_cli.wear.kth import (
+from tramwear_cli.wear.coefficient import wear_coefficient, wear_coefficient_kernel, wear_coefficient_params_kernel
+from tramwear_cli.wear.kth import PatchWear, patch_wear, patch_wear_kernel, patch_wear_params_kernel
+from tramwear_cli.wear.wear_map import (
     DEFAULT_HARDNESS_PA,
     DEFAULT_WEAR_MAP,
     DEFAULT_WEAR_PARAMS,
     DEFAULT_WHEEL_HARDNESS_HB,
-    PatchWear,
     WearMap,
-    patch_wear,
-    patch_wear_kernel,
-    patch_wear_params_kernel,
-    wear_coefficient,
-    wear_coefficient_kernel,
-    wear_coefficient_params_kernel,
 )
 
 __all__ = [

@@ -10,7 +10,7 @@ whitespace, commas or semicolons)::
     0.8   350  350  350           #   p/H, then k for each velocity
 
 With ``steps`` the axis values are the lower edges of the regions (the example is Jendel's
-map, the default of ``wear.kth.WearMap``); a point on an edge belongs to the lower region.
+map, the default of ``wear.wear_map.WearMap``); a point on an edge belongs to the lower region.
 With ``linear`` they are nodes of a bilinear interpolation (k constant beyond the last
 node). k is dimensionless (Archard: V = k N s / H).
 """
@@ -24,7 +24,7 @@ import numpy as np
 
 from tramwear_cli.textfile import data_lines, fields, is_number
 
-from tramwear_cli.wear.kth import TABLE_INTERPOLATIONS, TableWearMap
+from tramwear_cli.wear.wear_map import TABLE_INTERPOLATIONS, TableWearMap
 
 _KEYS = ("interpolation", "scale", "velocity_mps")
 
