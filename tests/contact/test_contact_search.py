@@ -225,7 +225,8 @@ def test_gap_cache_gives_the_full_search_result(base, start):
     along a random walk of the wheel state about a contact state, with steps from 0.1 to 50 µm
     (and rad-scaled equivalents), including steps that leave the cache's validity and refill
     it."""
-    from tramwear_cli.contact.search import (C_U, C_VALID, new_gap_cache, search_contact_cached_kernel)
+    from tramwear_cli.contact.gap_cache import C_U, C_VALID, new_gap_cache
+    from tramwear_cli.contact.search import search_contact_cached_kernel
 
     rng = np.random.default_rng(7)
     args = base.kernel_args()

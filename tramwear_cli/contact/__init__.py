@@ -35,7 +35,8 @@ from .polach import (
     polach_flex_factor_kernel,
     polach_kernel,
 )
-from .search import (
+from .kinematic import touch_point, wheelset_geometry
+from .patch import (
     MAX_PATCHES,
     NFIELDS,
     P_A,
@@ -49,13 +50,8 @@ from .search import (
     P_X,
     P_Y,
     P_Z,
-    ContactPatch,
-    ContactTables,
-    contact_tables,
-    search_contact,
-    search_contact_kernel,
-    touch_point,
-    wheelset_geometry,
 )
+from .search import ContactPatch, search_contact, search_contact_kernel
+from .tables import ContactTables, contact_tables
 
 __all__ = [name for name in dir() if not name.startswith("_")]

@@ -11,8 +11,10 @@ import numpy as np
 from tramwear_cli.contact.fastsim import fastsim
 from tramwear_cli.contact.friction import FRICTION_VARIANTS
 from tramwear_cli.contact.hertz import hertz
+from tramwear_cli.contact.kinematic import touch_point, wheelset_geometry
 from tramwear_cli.contact.polach import fastsim_flex_factor, polach
-from tramwear_cli.contact.search import contact_tables, search_contact, touch_point, wheelset_geometry
+from tramwear_cli.contact.search import search_contact
+from tramwear_cli.contact.tables import contact_tables
 from tramwear_cli.materials import STEEL_POISSON, STEEL_SHEAR_MODULUS_PA
 from tramwear_cli.profiles import load_rail_profile, load_wheel_profile
 

@@ -6,7 +6,7 @@ argument threaded through every kernel.
 
 - ``Structure``: the linear structure, the wheel geometry and the rail masses of an
   elastic track (per case).
-- ``contact.search.ContactTables``: the wheel and rail profile tables, passed whole.
+- ``contact.tables.ContactTables``: the wheel and rail profile tables, passed whole.
 - ``Params``: the scalar parameters by name, the wear map and the FASTSIM grids (per case).
 - ``Excitation``: what drives a run besides the structure: the wheels' out-of-roundness,
   its ramp, the reference of the rolling angles and the extra damping of the relaxation
@@ -24,7 +24,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from tramwear_cli.contact.search import MAX_PATCHES, N_CACHE_FIELDS, NFIELDS
+from tramwear_cli.contact.gap_cache import N_CACHE_FIELDS
+from tramwear_cli.contact.patch import MAX_PATCHES, NFIELDS
 from tramwear_cli.simulation import layout as L
 
 

@@ -31,6 +31,7 @@ import math
 
 from numba import njit
 
+from tramwear_cli.contact import patch as _patch
 from tramwear_cli.contact import search as _search
 from tramwear_cli.contact.fastsim import fastsim_kernel
 from tramwear_cli.contact.hertz import hertz_from_penetration_kernel
@@ -48,18 +49,18 @@ from tramwear_cli.wear.circumferential import accumulate_arc_kernel
 from tramwear_cli.wear.kth import patch_wear_params_kernel
 
 search_contact_kernel = _search.search_contact_kernel
-MAX_PATCHES = _search.MAX_PATCHES
-N_SEARCH_FIELDS = _search.NFIELDS
-F_S_WHEEL = _search.P_S_WHEEL
-F_S_RAIL = _search.P_S_RAIL
-F_PENETRATION = _search.P_PENETRATION
-F_DELTA = _search.P_DELTA
-F_RADIUS = _search.P_RADIUS
-F_A = _search.P_A
-F_B = _search.P_B
-F_X_LEAD = _search.P_X
-F_Y_REL = _search.P_Y
-F_Z_REL = _search.P_Z
+MAX_PATCHES = _patch.MAX_PATCHES
+N_SEARCH_FIELDS = _patch.NFIELDS
+F_S_WHEEL = _patch.P_S_WHEEL
+F_S_RAIL = _patch.P_S_RAIL
+F_PENETRATION = _patch.P_PENETRATION
+F_DELTA = _patch.P_DELTA
+F_RADIUS = _patch.P_RADIUS
+F_A = _patch.P_A
+F_B = _patch.P_B
+F_X_LEAD = _patch.P_X
+F_Y_REL = _patch.P_Y
+F_Z_REL = _patch.P_Z
 search_tables_cached_kernel = _search.search_tables_cached_kernel
 
 
@@ -188,7 +189,7 @@ def wheel_contact_kernel(w, disp, vel, beta, ramp, st, ex, pm, tables, with_wear
     each contact point (docs/conventions.md §3); ``pm`` parameters; ``tables`` the contact
     tables. with_wear: evaluate the KTH wear of the patches (only needed while wear is
     recorded; it does not act on the dynamics). The wheel's gap cache of the contact search
-    is ``ws.cache_gap[w]``, ``ws.cache_state[w]`` (``contact.search``; the result is that of
+    is ``ws.cache_gap[w]``, ``ws.cache_state[w]`` (``contact.gap_cache``; the result is that of
     the full search). On an elastic track ``ws.rail_state[w]`` holds the displacement and
     velocity of the rail mass under the wheel, [y, z, dy/dt, dz/dt] (track frame; zeros on a
     rigid track): the search sees the rim relative to the displaced rail, and the creepages

@@ -15,7 +15,7 @@ from typing import Mapping
 import numpy as np
 
 from tramwear_cli.contact.friction import FRICTION_VARIANTS
-from tramwear_cli.contact.search import ContactTables, contact_tables
+from tramwear_cli.contact.tables import ContactTables, contact_tables
 from tramwear_cli.profiles import load_rail_profile, load_wheel_profile
 from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.profiles.regions import flank_angle_rad, running_surface_max_angle_rad
