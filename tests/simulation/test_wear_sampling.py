@@ -17,7 +17,7 @@ import pytest
 
 from tramwear_cli.etc.tendency import fourier_coefficient
 from tramwear_cli.scenario import load_scenario
-from tramwear_cli.scenario.loader import ScenarioError
+from tramwear_cli.scenario.errors import ScenarioError
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.bundles import new_recorder, new_workspace
 from tramwear_cli.simulation.kernel import record_step

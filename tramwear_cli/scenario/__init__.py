@@ -6,7 +6,9 @@
         case.case_id, case.parameters, case.to_dict()
 """
 
-from tramwear_cli.scenario.loader import Case, Scenario, ScenarioError, load_scenario, scenario_from_dict
+from tramwear_cli.scenario.cases import Case, Scenario
+from tramwear_cli.scenario.errors import ScenarioError
+from tramwear_cli.scenario.loader import load_scenario, scenario_from_dict
 from tramwear_cli.scenario.orders import format_orders, parse_orders
 from tramwear_cli.scenario.schema import LEAF_KEYS, CaseModel
 from tramwear_cli.scenario.values import (

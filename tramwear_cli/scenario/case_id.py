@@ -1,0 +1,67 @@
+"""The case id: a short hash of the resolved case that stays the same for the same physics.
+Keys that choose work units, and keys added later while at the value that gives the old
+results, stay out of it, so that stores made before keep their ids; files enter by their
+content."""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+from pathlib import Path
+from typing import Any
+
+from tramwear_cli.scenario.resolution import _BUILTIN_WEAR_MAPS, _PROFILE_KEYS, _SUPPORT_DAMPING_LEAVES
+from tramwear_cli.scenario.schema import SECTIONS
+from tramwear_cli.scenario.value_forms import _canonical
+
+CASE_ID_LENGTH = 12
+"""Hex digits of the case id (a prefix of a SHA-256)."""
+
+# Keys that choose work units, not the physics of a case: left out of the case id, so that
+# running more orders or wheels later reuses (resumes) the units already computed. The
+# measured OOR is the input of `tramwear evolve`; the ETC units impose their own harmonic.
+_UNIT_KEYS = ("excitation.orders", "excitation.wheels", "excitation.oor_file")
+# Keys added after stores existed: left out of the case id while at their default, so that
+# the ids (and stores) of earlier scenarios stay valid.
+_ID_DEFAULTS = {"contact.wear_map": "jendel", "contact.wear_map_velocity_ramp_mps": 0.1,
+                "contact.wear_map_pressure_ramp": 0.1, "solver.force_grid": None, "solver.wear_sample_mm": 0.0}
+"""Keys left out of the case id at these values: the values that give the results of before
+the key existed, bit for bit, so those ids (and the stores made with them) stay. A new
+default that changes the results (``solver.wear_sample_mm`` 1 mm) enters the id."""
+_RAIL_SUPPORT_LEAVES = ("support",) + tuple(
+    leaf for leaf in SECTIONS["track"].model_fields if leaf.startswith(("rail_", "support_")))
+"""Keys of the elastic track (``track.support`` and its values): on a rigid track they act on
+nothing and stay out of the case id, so the ids of rigid-track cases stay those of before."""
+
+
+def _case_id(data: dict[str, Any]) -> str:
+    ident = copy.deepcopy(data)
+    if ident.get("solver", {}).get("method") == "time":
+        del ident["solver"]["method"]   # the default: case ids from before the key existed stay
+    for key in _UNIT_KEYS:
+        section, leaf = key.split(".")
+        del ident[section][leaf]
+    for key, default in _ID_DEFAULTS.items():
+        section, leaf = key.split(".")
+        if ident[section][leaf] == default:
+            del ident[section][leaf]
+    track = ident["track"]
+    if track.get("support", "rigid") == "rigid":
+        for leaf in _RAIL_SUPPORT_LEAVES:
+            track.pop(leaf, None)
+    else:
+        damping_model = track.get("support_damping_model", "viscous")
+        for model, leaves in _SUPPORT_DAMPING_LEAVES.items():
+            if model != damping_model:
+                for leaf in leaves:
+                    track.pop(leaf, None)
+        if damping_model == "viscous":   # the only model before the key existed: those ids stay
+            track.pop("support_damping_model", None)
+    if ident["contact"].get("wear_map", "jendel") not in _BUILTIN_WEAR_MAPS:
+        ident["contact"]["wear_map"] = "sha256:" + hashlib.sha256(Path(ident["contact"]["wear_map"]).read_bytes()).hexdigest()
+    for key, names in _PROFILE_KEYS.items():
+        section, leaf = key.split(".")
+        value = ident[section][leaf]
+        if value not in names:  # a file: its content identifies it, not where it lies
+            ident[section][leaf] = "sha256:" + hashlib.sha256(Path(value).read_bytes()).hexdigest()
+    return hashlib.sha256(_canonical(ident).encode()).hexdigest()[:CASE_ID_LENGTH]
