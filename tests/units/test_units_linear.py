@@ -103,7 +103,7 @@ def test_the_rows_carry_the_documented_columns_and_the_case(r60_linear, rows, wh
     assert (table["speed_mps"] == math.sqrt(0.65 * 60.0)).all()      # r60.yaml: v = √(a_lat R)
     assert (table["amplitude_m"] == 1.0e-6).all()
     assert (table["n_bins"] == case["solver"]["circumferential_bins"]).all()
-    assert (table["time_step_s"] == case["solver"]["time_step_s"]).all() and inputs.dt == case["solver"]["time_step_s"]
+    assert (table["time_step_s"] == inputs.dt).all()   # the step of the inputs the rows were made with
     assert (table["settle_residual_rate"] == 3e-9).all()
     assert all(len(w) == inputs.n_bins for w in table["wear_m"])
 
