@@ -62,13 +62,12 @@ def main() -> None:
     import numpy as np
 
     from tramwear_cli.scenario import load_scenario
-    from tramwear_cli.simulation.setup import kernel_inputs
     from tramwear_cli.units.work import run_unit, settle_case
 
     case = load_scenario(ROOT / "scenarios/r60.yaml", overrides=args.set).cases()[0].to_dict()
-    inputs = kernel_inputs(case)
     t0 = time.perf_counter()
     settled = settle_case(case)
+    inputs = settled.inputs(case)   # at the step the case settled with (solver.time_step_s: auto)
     print(f"settle case (incl. baseline): {time.perf_counter() - t0:6.1f} s")
     walls = []
     for _ in range(args.repeat):

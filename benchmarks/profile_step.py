@@ -35,7 +35,6 @@ from tramwear_cli.simulation import kernel as K
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.bundles import excitation
 from tramwear_cli.simulation.runs import run
-from tramwear_cli.simulation.setup import kernel_inputs
 from tramwear_cli.units.settle import settle_case
 from tramwear_cli.wear.kth import patch_wear_params_kernel
 
@@ -148,8 +147,8 @@ def main() -> None:
     args = parser.parse_args()
 
     case = load_scenario(ROOT / "scenarios/r60.yaml", overrides=args.set).cases()[0].to_dict()
-    inputs = kernel_inputs(case)
     settled = settle_case(case, baseline=False)
+    inputs = settled.inputs(case)   # at the step the case settled with (solver.time_step_s: auto)
     st, pm, tables, ws = inputs.structure, inputs.params, inputs.tables, inputs.workspace
     amp = np.zeros(4)
     amp[0] = 1e-6
