@@ -13,6 +13,7 @@ from functools import lru_cache
 from typing import Mapping
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from tramwear_cli.contact.friction import FRICTION_VARIANTS
 from tramwear_cli.contact.tables import ContactTables, contact_tables
@@ -130,6 +131,7 @@ def kernel_inputs(case: CaseModel | Mapping, params: TramParameters = DEFAULT_PA
 
 
 @lru_cache(maxsize=8)
+@threadpool_limits.wrap(limits=1)   # one BLAS thread: M^-1 K etc. have the same bits in every process
 def _kernel_inputs(track, operation, vehicle, contact, solver, params: TramParameters) -> KernelInputs:
     model = model_from_case(CaseModel(track=track, operation=operation, vehicle=vehicle), params)
     if track.support == "elastic":   # the rail masses become coordinates of q (track.elastic)

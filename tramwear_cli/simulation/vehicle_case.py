@@ -13,6 +13,8 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 
+from threadpoolctl import threadpool_limits
+
 from tramwear_cli.profiles.geometry import HALF_CONTACT_SPACING_M
 from tramwear_cli.scenario.schema import CaseModel, case_speed_mps
 from tramwear_cli.vehicle.axle_bridge import BridgeMode, axle_bridge_modes
@@ -34,6 +36,7 @@ def model_from_case(case: CaseModel, params: TramParameters = DEFAULT_PARAMETERS
 
 
 @lru_cache(maxsize=16)
+@threadpool_limits.wrap(limits=1)   # one BLAS thread: the same model, bit for bit, in every process
 def _model(vehicle, track, operation, params: TramParameters) -> VehicleModel:
     return build_vehicle_model(
         params,
