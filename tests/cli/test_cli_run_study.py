@@ -98,10 +98,19 @@ def test_status_shows_progress_failures_and_what_a_resume_would_do(tmp_path, mon
     assert result.exit_code == 0, result.output
     out = result.output
     assert "study 'smoke', 1 case(s), orders 3,12,25 on front_outer: 3 units" in out
-    assert "1 ok, 1 failed, 1 pending (67 % done)" in out
+    assert "1 ok, 1 failed, 1 pending (67 % run, 33 % ok)" in out
     assert "failures by reason:\n       1  loss of contact at order 12 (synthetic)" in out
     assert "last run: complete_with_failures" in out
     assert f"a resume (tramwear run {SMOKE} --out {store}) would run 1 pending units and settle 0 case(s)" in out
     assert "with --retry-failed it would also run the 1 failed units again" in out
 
     assert invoke("status", tmp_path).exit_code == 2  # not a store
+
+
+def test_status_of_a_study_whose_every_unit_failed_does_not_call_it_done(tmp_path, monkeypatch):
+    store = tmp_path / "s"
+    monkeypatch.setenv("TRAMWEAR_FAKE_FAIL_ORDERS", "3,12,25")
+    assert invoke("run", SMOKE, "--out", store, "-j", "1").exit_code == 1
+    out = invoke("status", store).output
+    assert "0 ok, 3 failed, 0 pending (100 % run, 0 % ok)" in out
+    assert "every unit has run and none succeeded" in out and "plan is complete" not in out

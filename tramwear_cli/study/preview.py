@@ -20,15 +20,15 @@ from tramwear_cli.scenario import Scenario
 from tramwear_cli.study.executor import pending_units, plan_units
 from tramwear_cli.study.store import ResultStore, UnitKey
 
-DEFAULT_UNIT_S = 4.3
+DEFAULT_UNIT_S = 2.5
 """Wall time of one work unit without measurements: the median r60 unit (≈ 1 s simulated,
-default solver) in a ``--jobs 2`` study on the 2-core development machine, idle (alone on one
-core a unit takes 3.1 s; two workers slow each other's steps by ≈ 25 %; README, "Run time")."""
+default solver, the automatic step of 5.1e-5 s) in a ``--jobs 2`` study on the 2-core
+development machine, idle (alone on one core a unit takes 2.3–2.5 s; README, "Run time")."""
 
-DEFAULT_SETTLE_S = 7.9
+DEFAULT_SETTLE_S = 5.3
 """Wall time of settling one case without measurements, in the same study: relaxation,
-Newton's method, the stability check, the settle run and the no-OOR baseline run, beside
-the workers' first units (README, "Run time")."""
+Newton's method, the stability check and the choice of the step, the settle run and the no-OOR
+baseline run, beside the workers' first units (README, "Run time")."""
 
 START_UP_S = 3.0
 """Worker start-up with the compiled kernels cached (imports and loading them); the very
@@ -122,7 +122,9 @@ def status_lines(store: ResultStore) -> list[str]:
     name = manifest.get("scenario") or (str(cases["scenario"].iloc[0]) if cases is not None and len(cases) else "?")
     lines = [f"{store.root}: study {name!r}, {len(plan_ids)} case(s)"
              + (f", orders {p['orders']} on {', '.join(p['wheels'])}" if p else "") + f": {len(plan)} units"]
-    share = f" ({100 * (ok + len(failed_keys)) / len(plan):.0f} % done)" if plan else ""
+    # "done" would call a study whose every unit failed complete: say how much ran and how much succeeded
+    share = (f" ({100 * (ok + len(failed_keys)) / len(plan):.0f} % run, {100 * ok / len(plan):.0f} % ok)"
+             if plan else "")
     lines.append(f"  {ok} ok, {len(failed_keys)} failed, {len(pending)} pending{share}"
                  + (f"; {len(outside)} more units outside the plan" if outside else ""))
     if failed_keys:
@@ -146,6 +148,8 @@ def status_lines(store: ResultStore) -> list[str]:
         wall = estimate_wall_s(len(pending), len(to_settle), jobs, costs)
         lines.append(f"  a resume ({command}) would run {len(pending)} pending units and settle {len(to_settle)} "
                      f"case(s): about {_duration(wall)} on {jobs} worker(s)")
+    elif ok == 0 and failed_keys:
+        lines.append("  every unit has run and none succeeded (reasons above); a resume would run nothing")
     else:
         lines.append("  the plan is complete; a resume would run nothing")
     if failed_keys:
