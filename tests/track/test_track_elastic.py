@@ -8,6 +8,7 @@ the rigid default leaving the kernel's inputs exactly as they were.
 import math
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 import pytest
 
 from tramwear_cli.linear.modes import in_curve_modes
@@ -33,7 +34,8 @@ def test_rigid_default_adds_nothing_to_the_kernel_inputs():
     model = model_from_case(case)
     assert inputs.model is model
     assert np.all(inputs.structure.rail_dof == -1) and np.all(inputs.structure.rail_inv_mass == 0.0)
-    bare = structure_of(model, case.track.curve_radius_m)
+    with threadpool_limits(limits=1):   # as kernel_inputs builds it: the same bits in every process
+        bare = structure_of(model, case.track.curve_radius_m)
     for name in ("a0", "AK", "AC", "Bw", "rim_map", "bounded"):
         assert np.array_equal(getattr(inputs.structure, name), getattr(bare, name))
 
@@ -168,7 +170,8 @@ def test_rigid_track_keeps_its_case_id():
     assert len({plain, elastic, heavier.cases()[0].case_id, viscous.cases()[0].case_id}) == 4
     # The dashpot support is the elastic track of before track.support_damping_model existed
     # (same bits): it keeps that id, the one the code gave r60 on the elastic track at 6fdc0be,
-    # with the wear evaluated every step as then (solver.wear_sample_mm: 0, same bits too).
+    # with the wear evaluated every step and the step of 4e-5 s as then (solver.wear_sample_mm: 0,
+    # solver.time_step_s: 4e-5, same bits too).
     old_bits = load_scenario("scenarios/r60.yaml", ["track.support=elastic", "track.support_damping_model=viscous",
-                                                     "solver.wear_sample_mm=0"])
+                                                     "solver.wear_sample_mm=0", "solver.time_step_s=4e-5"])
     assert old_bits.cases()[0].case_id == "95a87a0651ee"
