@@ -9,7 +9,7 @@ both say "did you mean 'II'?".
 from __future__ import annotations
 
 import difflib
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 
 SUGGESTION_CUTOFF = 0.75
 """difflib similarity above which a misspelling is suggested ('front_outr' -> 'front_outer';
@@ -28,18 +28,25 @@ def suggestions(value: str, allowed: Iterable[str]) -> list[str]:
     return [lowered[m] for m in difflib.get_close_matches(text, list(lowered), n=2, cutoff=SUGGESTION_CUTOFF)]
 
 
-def choice_error(value: object, allowed: Iterable[str], what: str = "") -> str:
+def choice_error(value: object, allowed: Iterable[str], what: str = "",
+                 aliases: Mapping[str, str] | None = None) -> str:
     """The message for a value that is not allowed: the value, a suggestion if there is one,
-    and the allowed names; ``what`` prefixes the value (e.g. ``"wheel "``)."""
+    and the allowed names; ``what`` prefixes the value (e.g. ``"wheel "``). ``aliases``: words
+    (lower case) users may write for a name (``"dry"`` for friction ``"I"``): suggested, not
+    accepted, since the names are what is stored and hashed."""
     allowed = tuple(allowed)
+    text = str(value).strip().lower() if isinstance(value, str) else None
+    if text is not None and aliases and text in aliases:
+        return f"{what}{value!r} is not allowed; {value!r} is {aliases[text]!r}: write {aliases[text]!r}. Allowed: {', '.join(allowed)}"
     close = suggestions(str(value), allowed) if isinstance(value, str) else []
     hint = f"; did you mean {' or '.join(repr(c) for c in close)}? Allowed: " if close else "; allowed: "
     return f"{what}{value!r} is not allowed{hint}{', '.join(allowed)}"
 
 
-def check_choice(value: object, allowed: Iterable[str], what: str = "") -> str:
+def check_choice(value: object, allowed: Iterable[str], what: str = "",
+                 aliases: Mapping[str, str] | None = None) -> str:
     """``value`` if it is one of ``allowed``; else ``ValueError`` with :func:`choice_error`."""
     allowed = tuple(allowed)
     if isinstance(value, str) and value in allowed:
         return value
-    raise ValueError(choice_error(value, allowed, what))
+    raise ValueError(choice_error(value, allowed, what, aliases))

@@ -35,6 +35,17 @@ def test_validate_prints_the_expanded_cases():
     assert "vehicle.flexibility=C: R = 60 m, v = 22.5 km/h" in result.output
 
 
+def test_validate_warns_of_a_lateral_acceleration_no_tram_runs():
+    """90 km/h at R = 60 m is v²/R = 10.4 m/s² (by hand); 150 mm cant over the 1.5 m contact
+    spacing takes g h / (2 L_c) = 0.98 m/s² off it. The shipped r60 case (0.65 m/s²) has no warning."""
+    fast = ["--set", "operation.speed_kmh=90", "--set", "operation.lateral_acceleration_mps2=null"]
+    result = invoke("validate", SCENARIOS / "r60.yaml", *fast)
+    assert result.exit_code == 0 and "gives 10.42 m/s² uncompensated lateral acceleration" in result.output
+    canted = invoke("validate", SCENARIOS / "r60.yaml", *fast, "--set", "track.cant_mm=150")
+    assert "gives 9.44 m/s²" in canted.output
+    assert "warning" not in invoke("validate", SCENARIOS / "r60.yaml").output
+
+
 def test_validate_errors_exit_2_without_traceback(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("name: bad\nbase:\n  vehicle: {flexibilty: D}\n")

@@ -59,6 +59,16 @@ def test_creep_command_suggests_like_the_scenario_loader(tmp_path):
     assert res.exit_code == 2 and "base.contact.friction: 'ii' is not allowed; did you mean 'II'?" in res.output
 
 
+def test_a_description_of_a_variant_names_the_variant(tmp_path):
+    """'dry' is what variant I is called (docs/contact.md): both doors say which name to write."""
+    res = runner.invoke(app, ["creep", "--variant", "dry", "--out", str(tmp_path / "c.png")])
+    assert res.exit_code == 2 and "'dry' is 'I': write 'I'" in res.output
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text("name: s\nbase:\n  contact: {friction: Contaminated}\n")
+    res = runner.invoke(app, ["validate", str(scenario)])
+    assert res.exit_code == 2 and "base.contact.friction: 'Contaminated' is not allowed; 'Contaminated' is 'IV'" in res.output
+
+
 def test_profiles_command(tmp_path):
     out = tmp_path / "p.png"
     res = runner.invoke(app, ["profiles", "--out", str(out), "--range-mm", "5.5"])

@@ -40,6 +40,24 @@ class FigureFormat(str, Enum):
     svg = "svg"
 
 
+def lateral_acceleration_warnings(cases) -> list[str]:
+    """A warning per case whose uncompensated lateral acceleration is beyond what a tram runs
+    (``track.speed.HIGH_LATERAL_ACCELERATION_MPS2``): such a case may end in flange climb or
+    loss of contact rather than in an ETC."""
+    from tramwear_cli.track.speed import HIGH_LATERAL_ACCELERATION_MPS2, lateral_acceleration_mps2
+
+    lines = []
+    for case in cases:
+        track = case.to_dict()["track"]
+        a = lateral_acceleration_mps2(case.speed_mps, track["curve_radius_m"], float(track["cant_mm"]))
+        if abs(a) > HIGH_LATERAL_ACCELERATION_MPS2:
+            lines.append(f"warning: case {case.case_id} ({case.label() if case.parameters else 'base'}): "
+                         f"{case.speed_mps * 3.6:.1f} km/h on R = {track['curve_radius_m']:g} m gives {a:.2f} m/s² "
+                         f"uncompensated lateral acceleration (trams run about 1 m/s² at most); "
+                         f"it may end in flange climb or loss of contact")
+    return lines
+
+
 def _fail(message: str, code: int = EXIT_USER_ERROR) -> typer.Exit:
     typer.echo(f"error: {message}", err=True)
     return typer.Exit(code=code)
@@ -74,6 +92,8 @@ def validate(
                 f"v = {case.speed_mps * 3.6:.1f} km/h, {d['vehicle']['flexibility']}/{d['vehicle']['wheelset']}, "
                 f"friction {d['contact']['friction']}, orders {format_orders(case.orders)}, wheels {','.join(case.wheels)}"
             )
+        for line in lateral_acceleration_warnings(cases):
+            typer.echo(line, err=True)
     if bad:
         raise typer.Exit(code=EXIT_USER_ERROR)
 
@@ -141,6 +161,8 @@ def run(
         scenario = load_scenario(file, set_)
     except ScenarioError as exc:
         raise _fail(str(exc)) from None
+    for line in lateral_acceleration_warnings(scenario.cases()):
+        typer.echo(line, err=True)
     store = ResultStore(out if out is not None else default_store_dir(scenario, set_))
     if dry_run:
         from tramwear_cli.study.preview import dry_run_lines

@@ -58,9 +58,13 @@ FRICTION_VARIANTS = {
 }
 """docs/design.md §4 table: kS given there as kS/kA (0.5 and 0.334)."""
 
+FRICTION_ALIASES = {"dry": "I", "wet": "II", "friction modifier": "III", "modifier": "III",
+                    "contaminated": "IV", "leaves": "IV", "oil": "IV"}
+"""Words users write for the variants (their descriptions): suggested in the error, not accepted."""
+
 
 def friction_variant(name: str) -> FrictionVariant:
     """The variant named exactly ``name``; a wrong name (also ``ii`` for ``II``) raises
     ``ValueError`` with a suggestion, by the rule the scenario files follow
     (:mod:`tramwear_cli.choices`)."""
-    return FRICTION_VARIANTS[check_choice(name, FRICTION_VARIANTS, "friction variant ")]
+    return FRICTION_VARIANTS[check_choice(name, FRICTION_VARIANTS, "friction variant ", FRICTION_ALIASES)]

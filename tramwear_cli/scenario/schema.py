@@ -17,16 +17,16 @@ from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Fie
 
 from tramwear_cli.choices import check_choice
 from tramwear_cli.scenario.orders import parse_orders
-from tramwear_cli.scenario.values import FLEXIBILITIES, FRICTION_VARIANTS, WHEELSETS
+from tramwear_cli.scenario.values import FLEXIBILITIES, FRICTION_ALIASES, FRICTION_VARIANTS, WHEELSETS
 from tramwear_cli.wheels import WHEELS
 from tramwear_cli.track.speed import DEFAULT_LATERAL_ACCELERATION_MPS2, curving_speed_mps, kmh_to_mps
 from tramwear_cli.track.support import (EMBEDDED_POINT_LOSS_FACTOR, EMBEDDED_TRACK, MAX_HYSTERETIC_LOSS_FACTOR,
                                         SUPPORT_DAMPING_MODELS, SUPPORTS)
 
 
-def _one_of(allowed: tuple[str, ...]):
+def _one_of(allowed: tuple[str, ...], aliases=None):
     def check(value: str) -> str:
-        return check_choice(value, allowed)  # the rule the commands follow too ("did you mean 'II'?")
+        return check_choice(value, allowed, aliases=aliases)  # the rule the commands follow too ("did you mean 'II'?")
 
     return check
 
@@ -79,7 +79,7 @@ def _oor_files(value: dict[str, str]) -> dict[str, str]:
     return {name: value[name] for name in WHEELS if name in value}
 
 
-Choice = lambda allowed: Annotated[str, AfterValidator(_one_of(allowed))]  # noqa: E731
+Choice = lambda allowed, aliases=None: Annotated[str, AfterValidator(_one_of(allowed, aliases))]  # noqa: E731
 
 
 class _Section(BaseModel):
@@ -145,7 +145,7 @@ class VehicleModel(_Section):
 
 
 class ContactModel(_Section):
-    friction: Choice(FRICTION_VARIANTS) = "I"
+    friction: Choice(FRICTION_VARIANTS, FRICTION_ALIASES) = "I"
     """Friction variant I–IV (docs/design.md §4 table)."""
     wheel_profile: str = "baseline"
     """``baseline``, ``case_a`` or a profile file path (checked by the loader)."""

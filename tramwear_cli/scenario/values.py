@@ -8,6 +8,7 @@ flexibility configurations from ``vehicle.axle_bridge``, wheelset types and whee
 
 from __future__ import annotations
 
+from tramwear_cli.contact.friction import FRICTION_ALIASES  # noqa: F401 - words suggested for the variants
 from tramwear_cli.contact.friction import FRICTION_VARIANTS as _FRICTION_PRESETS
 from tramwear_cli.profiles import RAIL_PROFILES as _RAIL_PROFILES
 from tramwear_cli.profiles import WHEEL_PROFILES as _WHEEL_PROFILES
