@@ -21,8 +21,21 @@ def test_every_shipped_scenario_is_listed_with_what_it_shows():
         row = next((line for line in table.splitlines() if line.startswith(f"| `{path.name}` |")), None)
         assert row is not None, f"{path.name} missing from the README's scenario table"
         assert len(row.split("|")[3].strip()) > 20, f"{path.name}: say what it shows"
-    flexibility = next(line for line in table.splitlines() if line.startswith("| `flexibility.yaml`"))
-    assert "C fails its stability check" in flexibility
+
+
+def test_the_flexibility_row_says_what_the_code_does():
+    """The README once said that configuration C fails its stability check, a claim no test
+    checked and the code had long stopped making true. The row's claim now comes from the code:
+    A and C settle, and take the automatic step's cap."""
+    from tramwear_cli.linear.stability import AUTO_TIME_STEP_MAX_S
+    from tramwear_cli.scenario import load_scenario
+    from tramwear_cli.units.settle import settle_case
+
+    row = next(line for line in section("Scenario files").splitlines() if line.startswith("| `flexibility.yaml`"))
+    assert "fail" not in row and "8e-5 s cap" in row and AUTO_TIME_STEP_MAX_S == 8e-5
+    for case in load_scenario(ROOT / "scenarios" / "flexibility.yaml").cases():
+        if case.to_dict()["vehicle"]["flexibility"] in ("A", "C"):
+            assert settle_case(case.to_dict(), baseline=False).time_step_s == AUTO_TIME_STEP_MAX_S
 
 
 def test_fresh_machine_commands_use_separate_virtual_environments():
