@@ -188,7 +188,10 @@ def _check_stability(inputs: KernelInputs, q: np.ndarray, v: np.ndarray, steady:
             f"ETC needs a stable state to linearise about")
     modes = np.abs(s) / (2 * np.pi), s.real
     if inputs.auto_time_step:
-        return (*modes, auto_time_step(a_q, a_v, sigma))
+        try:
+            return (*modes, auto_time_step(a_q, a_v, sigma))
+        except ValueError as exc:   # no step is stable at this state
+            raise SimulationFailure(f"solver.time_step_s = auto: {exc}") from exc
     if is_stable(a_q, a_v, inputs.dt, sigma):
         return (*modes, inputs.dt)
     limit = stability_limit(a_q, a_v, inputs.dt, sigma)
