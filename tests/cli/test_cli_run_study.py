@@ -114,3 +114,14 @@ def test_status_of_a_study_whose_every_unit_failed_does_not_call_it_done(tmp_pat
     out = invoke("status", store).output
     assert "0 ok, 3 failed, 0 pending (100 % run, 0 % ok)" in out
     assert "every unit has run and none succeeded" in out and "plan is complete" not in out
+
+
+def test_etc_of_an_incomplete_study_says_so(tmp_path, monkeypatch):
+    store = tmp_path / "s"
+    monkeypatch.setenv("TRAMWEAR_FAKE_FAIL_ORDERS", "12")
+    invoke("run", SMOKE, "--out", store, "-j", "1", "--orders", "3,12")
+    out = invoke("etc", store).output
+    assert "the study is incomplete (1 of 3 units ok, 1 pending, 1 failed)" in out
+    monkeypatch.delenv("TRAMWEAR_FAKE_FAIL_ORDERS")
+    invoke("run", SMOKE, "--out", store, "-j", "1", "--retry-failed")
+    assert "study is incomplete" not in invoke("etc", store).output

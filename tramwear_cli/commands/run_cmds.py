@@ -231,6 +231,7 @@ def etc(
     and prints the dominant growing orders per wheel (order, frequency, E).
     """
     from tramwear_cli.study import aggregate
+    from tramwear_cli.study.preview import incompleteness
     from tramwear_cli.study.store import StoreError
 
     try:
@@ -258,15 +259,21 @@ def etc(
             typer.echo(f"{store.root}: no successful units; no figure drawn", err=True)
             continue
         scenario = str(table["scenario"].iloc[0])
+        missing = incompleteness(store)   # a part of the plan has not run or failed: say so everywhere
+        if missing:
+            typer.echo(f"warning: {store.root}: the study is incomplete ({missing}); its curves have gaps "
+                       f"(`tramwear status {store.root}` says what a resume would run)", err=True)
         figure = (out if out is not None else store.figures_dir) / f"{store.root.name}_etc.{fmt.value}"
-        aggregate.draw_etc(table, normalize=normalize.value, title=scenario, path=figure, parameters=parameters,
+        aggregate.draw_etc(table, normalize=normalize.value, title=scenario + (f" (incomplete: {missing})" if missing else ""),
+                           path=figure, parameters=parameters,
                            cases=cases, x="order" if x == XAxis.order else "frequency_hz", store=store)
         typer.echo(f"{store.root}: figure -> {figure}")
         peaks = aggregate.dominant_orders(table, parameters, top=top)
         if peaks.empty:
             typer.echo(f"{scenario}: no growing orders (E > 0) found")
             continue
-        typer.echo(f"{scenario}: dominant growing orders (E per revolution, un-normalised)")
+        typer.echo(f"{scenario}: dominant growing orders (E per revolution, un-normalised)"
+                   + (f" of an incomplete study ({missing})" if missing else ""))
         shown = peaks.drop(columns=["scenario"]).rename(columns={"evolution_tendency": "E"})
         typer.echo(shown.to_string(index=False, formatters={"frequency_hz": "{:.1f}".format, "E": "{:.3e}".format}))
 

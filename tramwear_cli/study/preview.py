@@ -101,8 +101,9 @@ def dry_run_lines(scenario: Scenario, store: ResultStore, *, orders: Sequence[in
     return lines
 
 
-def status_lines(store: ResultStore) -> list[str]:
-    """Progress of a store's study, failures by reason, and what a resume would do."""
+def plan_status(store: ResultStore) -> dict[UnitKey, str | None]:
+    """Every unit of the store's study plan with its status (``ok``, ``failed``, ``nonlinear``;
+    None: not run yet)."""
     manifest = store.read_manifest() or {}
     cases = store.read_cases() if store.cases_path.is_file() else None
     plan_ids = manifest.get("cases") or ([] if cases is None else list(cases["case_id"]))
@@ -112,7 +113,31 @@ def status_lines(store: ResultStore) -> list[str]:
             if case_id in plan_ids:
                 case = json.loads(text)
                 plan += [UnitKey(case_id, w, o) for w in case["excitation"]["wheels"] for o in case["excitation"]["orders"]]
-    status = {k: store.unit_status(k) for k in plan}
+    return {k: store.unit_status(k) for k in plan}
+
+
+def incompleteness(store: ResultStore) -> str:
+    """"" for a study whose every planned unit has run and succeeded; else a short account
+    (``"41 of 90 units ok, 45 pending, 4 failed"``) for the ETC's table, figure and legend."""
+    status = plan_status(store)
+    counts = Counter(status.values())
+    if not status or counts.get("ok", 0) + counts.get("nonlinear", 0) == len(status):
+        return ""
+    parts = [f"{counts.get('ok', 0)} of {len(status)} units ok"]
+    if counts.get(None):
+        parts.append(f"{counts[None]} pending")
+    if counts.get("failed"):
+        parts.append(f"{counts['failed']} failed")
+    return ", ".join(parts)
+
+
+def status_lines(store: ResultStore) -> list[str]:
+    """Progress of a store's study, failures by reason, and what a resume would do."""
+    manifest = store.read_manifest() or {}
+    cases = store.read_cases() if store.cases_path.is_file() else None
+    plan_ids = manifest.get("cases") or ([] if cases is None else list(cases["case_id"]))
+    status = plan_status(store)
+    plan = list(status)
     ok = sum(s == "ok" for s in status.values())
     failed_keys = [k for k, s in status.items() if s == "failed"]
     pending = [k for k, s in status.items() if s is None]
