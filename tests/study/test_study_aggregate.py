@@ -11,7 +11,8 @@ from tramwear_cli.study.store import ResultStore, StoreError
 def curve(e, wheel="front_outer"):
     order = np.arange(1, len(e) + 1)
     return pd.DataFrame({"scenario": "s", "case_id": "c", "vehicle.flexibility": "D", "wheel": wheel,
-                         "order": order, "frequency_hz": 3.0 * order, "evolution_tendency": e, "status": "ok"})
+                         "order": order, "frequency_hz": 3.0 * order, "wavelength_m": 2.0 / order,
+                         "evolution_tendency": e, "status": "ok"})
 
 
 def test_dominant_orders_are_the_largest_growing_peaks():
@@ -20,6 +21,7 @@ def test_dominant_orders_are_the_largest_growing_peaks():
     peaks = dominant_orders(curve(e), ["vehicle.flexibility"], top=3)
     assert list(peaks["order"]) == [3, 7]
     assert list(peaks["frequency_hz"]) == [9.0, 21.0]
+    assert list(peaks["wavelength_mm"]) == pytest.approx([2000.0 / 3, 2000.0 / 7])   # the peak order's row
     assert list(peaks["evolution_tendency"]) == [1.0, 0.5]
     assert set(peaks["vehicle.flexibility"]) == {"D"}
     assert list(dominant_orders(curve(e), [], top=1)["order"]) == [3]

@@ -274,8 +274,16 @@ def etc(
             continue
         typer.echo(f"{scenario}: dominant growing orders (E per revolution, un-normalised)"
                    + (f" of an incomplete study ({missing})" if missing else ""))
+        # the physical case first, the hash last
         shown = peaks.drop(columns=["scenario"]).rename(columns={"evolution_tendency": "E"})
-        typer.echo(shown.to_string(index=False, formatters={"frequency_hz": "{:.1f}".format, "E": "{:.3e}".format}))
+        shown = shown[[c for c in shown.columns if c != "case_id"] + ["case_id"]]
+        typer.echo(shown.to_string(index=False, formatters={"frequency_hz": "{:.1f}".format, "E": "{:.3e}".format,
+                                                            "wavelength_mm": "{:.0f}".format}))
+        edge = peaks[peaks["at_edge"]]
+        if len(edge):
+            orders = ", ".join(sorted({str(o) for o in edge["order"]}, key=int))
+            typer.echo(f"{scenario}: a peak at the edge of the orders run (order {orders}): the curve may still "
+                       f"rise beyond it; run the neighbouring orders (--set excitation.orders=...) to find its top")
 
 
 def register(app: typer.Typer) -> None:

@@ -190,8 +190,9 @@ def linear_curves(store: ResultStore, table: pd.DataFrame) -> pd.DataFrame | Non
 
 def dominant_orders(table: pd.DataFrame, parameters: Sequence[str], top: int = 3) -> pd.DataFrame:
     """The ``top`` growth peaks (largest E first; the rule of ``tramwear_cli.etc.growth_peaks``,
-    shared with the figures and the report) of every curve (case × wheel); ``at_edge`` flags
-    a peak at the first or last order run (the true peak may lie outside)."""
+    shared with the figures and the report) of every curve (case × wheel), with the OOR's
+    wavelength on the wheel (mm); ``at_edge`` flags a peak at the first or last order run (the
+    true peak may lie outside)."""
     etc = etc_module()
     out = []
     ok = table[table["status"] == "ok"]
@@ -201,8 +202,12 @@ def dominant_orders(table: pd.DataFrame, parameters: Sequence[str], top: int = 3
         for peak in peaks:
             row = {"scenario": curve["scenario"].iloc[0], "case_id": case_id}
             row.update({p: curve[p].iloc[0] for p in parameters})
-            row.update(wheel=wheel, order=int(round(peak.order)), frequency_hz=peak.frequency_hz,
+            order = int(round(peak.order))
+            at_order = curve[curve["order"] == order]
+            wavelength = (float(at_order["wavelength_m"].iloc[0]) if "wavelength_m" in curve and len(at_order)
+                          else float("nan"))
+            row.update(wheel=wheel, order=order, wavelength_mm=1e3 * wavelength, frequency_hz=peak.frequency_hz,
                        evolution_tendency=peak.value, at_edge=peak.at_edge)
             out.append(row)
-    return pd.DataFrame(out, columns=["scenario", "case_id", *parameters, "wheel", "order", "frequency_hz",
-                                      "evolution_tendency", "at_edge"])
+    return pd.DataFrame(out, columns=["scenario", "case_id", *parameters, "wheel", "order", "wavelength_mm",
+                                      "frequency_hz", "evolution_tendency", "at_edge"])
