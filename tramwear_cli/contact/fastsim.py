@@ -76,7 +76,7 @@ def fastsim_kernel(a, b, normal_force, G, C11, C22, C23, mu0, fric_A, fric_B, sp
     The strips are independent, so they are marched side by side: element i of every strip,
     then element i + 1. A strip's march is one long chain of dependent square roots,
     divisions and Newton steps; side by side the processor overlaps the chains of
-    neighbouring strips (1.6x faster than strip after strip). Each element's arithmetic and
+    neighbouring strips (a 24×12 patch at R = 60 m: 13.3 → 9.8 µs, docs/performance.md). Each element's arithmetic and
     the order of the force sums (strip-major) are those of a strip-after-strip march."""
     n = nx * ny
     if a <= 0.0 or b <= 0.0 or normal_force <= 0.0 or nx < 1 or ny < 1 or len(p) < n:
@@ -102,17 +102,15 @@ def fastsim_kernel(a, b, normal_force, G, C11, C22, C23, mu0, fric_A, fric_B, sp
     mu_inf = mu0 * fric_A
     # Per strip: its geometry, and the march's state (traction, the previous element's
     # centre, the slip velocities of the two previous elements and exp(-B w) of the last).
-    s_y = np.empty(ny)
-    s_eta2 = np.empty(ny)
-    s_aj = np.empty(ny)
-    s_h = np.empty(ny)
-    s_gx = np.empty(ny)
-    s_qx = np.zeros(ny)
-    s_qy = np.zeros(ny)
-    s_xprev = np.empty(ny)
-    s_w1 = np.zeros(ny)  # 0: the element stuck
-    s_w2 = np.zeros(ny)
-    s_e = np.ones(ny)
+    strips = np.empty((11, ny))   # one allocation for the per-strip rows below (views)
+    s_y, s_eta2, s_aj, s_h, s_gx = strips[0], strips[1], strips[2], strips[3], strips[4]
+    s_qx, s_qy, s_xprev = strips[5], strips[6], strips[7]
+    s_w1, s_w2, s_e = strips[8], strips[9], strips[10]   # s_w1 = s_w2 = 0: the element stuck
+    s_qx[:] = 0.0
+    s_qy[:] = 0.0
+    s_w1[:] = 0.0
+    s_w2[:] = 0.0
+    s_e[:] = 1.0
     for j in range(ny):
         y = -b + (j + 0.5) * dyy
         eta2 = (y / b) * (y / b)
@@ -124,9 +122,8 @@ def fastsim_kernel(a, b, normal_force, G, C11, C22, C23, mu0, fric_A, fric_B, sp
         s_gx[j] = rx - rs * y
         s_xprev[j] = aj
     # each element's force contributions, summed strip-major at the end
-    c_fx = np.empty(n)
-    c_fy = np.empty(n)
-    c_mz = np.empty(n)
+    contributions = np.empty((3, n))
+    c_fx, c_fy, c_mz = contributions[0], contributions[1], contributions[2]
     for i in range(nx):
         for j in range(ny):
             y = s_y[j]

@@ -50,6 +50,13 @@ def _lin(arr, s0, ds, s):
 
 
 @numba.njit(cache=True, inline="always")
+def _pose(roll, yaw, r0, dz):
+    """The pose terms every gap evaluation takes: (cos, sin) of the roll, (tan, cos, sin) of the
+    yaw, and the wheel centre's height zc = r0 + dz (m)."""
+    return math.cos(roll), math.sin(roll), math.tan(yaw), math.cos(yaw), math.sin(yaw), r0 + dz
+
+
+@numba.njit(cache=True, inline="always")
 def _wheel_point(a, dr, d1, r0, dr_extra, u, zc, cg, sg, tpsi, cpsi, spsi):
     """Lowest point of the yawed, rolled wheel section at profile coordinate a:
     (s in rail profile coordinates, z, lead x)."""

@@ -1,6 +1,5 @@
-"""Scans of the gap over the whole wheel table that report no patches: the smallest gap
-(just-touching positions, the tables' touching offset) and the gap at every wheel sample
-(a diagnostic for plots and checks)."""
+"""The smallest gap over the whole wheel table, without patches: the just-touching positions
+(``contact.kinematic``) and the tables' touching offset (``contact.tables``)."""
 
 from __future__ import annotations
 
@@ -8,7 +7,7 @@ import math
 
 import numba
 
-from tramwear_cli.contact.gap import _gap_at, _index_range, _rail_height, _wheel_point
+from tramwear_cli.contact.gap import _gap_at, _index_range, _pose
 
 
 @numba.njit(cache=True)
@@ -16,12 +15,7 @@ def min_gap_kernel(w_s0, w_ds, w_dr, w_d1, r_s0, r_ds, r_z, r_d1, r0, u, dz, rol
     """Smallest vertical gap (m, negative = interpenetration) between wheel and rail:
     ``(parabola-refined gap, wheel sample index, smallest sampled gap)``; index -1 if the
     rail is nowhere below the wheel. Used for kinematic (just-touching) positions."""
-    cg = math.cos(roll)
-    sg = math.sin(roll)
-    tpsi = math.tan(yaw)
-    cpsi = math.cos(yaw)
-    spsi = math.sin(yaw)
-    zc = r0 + dz
+    cg, sg, tpsi, cpsi, spsi, zc = _pose(roll, yaw, r0, dz)
     nw = len(w_dr)
     r_end = r_s0 + r_ds * (len(r_z) - 1)
     i_lo, i_hi = _index_range(nw, w_s0, w_ds, r_s0, r_end, r0, u, sg, spsi)
@@ -43,19 +37,3 @@ def min_gap_kernel(w_s0, w_ds, w_dr, w_d1, r_s0, r_ds, r_z, r_d1, r0, u, dz, rol
     return gb, ib, gs
 
 
-@numba.njit(cache=True)
-def gap_function_kernel(w_s0, w_ds, w_dr, w_d1, r_s0, r_ds, r_z, r_d1, r0, u, dz, roll, yaw, dr_extra,
-                        s_out, gap_out):
-    """Vertical gap (m) at every wheel sample: rail-profile lateral position ``s_out`` (m) and
-    ``gap_out`` (m; +inf where the rail is absent). Arrays of the wheel table's length."""
-    cg = math.cos(roll)
-    sg = math.sin(roll)
-    tpsi = math.tan(yaw)
-    cpsi = math.cos(yaw)
-    spsi = math.sin(yaw)
-    zc = r0 + dz
-    for i in range(len(w_dr)):
-        a = w_s0 + i * w_ds
-        s, z, _ = _wheel_point(a, w_dr[i], w_d1[i], r0, dr_extra, u, zc, cg, sg, tpsi, cpsi, spsi)
-        s_out[i] = s
-        gap_out[i] = z - _rail_height(r_s0, r_ds, r_z, r_d1, s)

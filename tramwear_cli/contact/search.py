@@ -70,7 +70,7 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from tramwear_cli.contact.gap import _gap_and_s_at, _gap_at, _index_range
+from tramwear_cli.contact.gap import _gap_and_s_at, _gap_at, _index_range, _pose
 from tramwear_cli.contact.gap_cache import (
     C_DZ,
     C_ROLL,
@@ -128,12 +128,7 @@ def _search(w_s0, w_ds, w_dr, w_d1, w_d2, r_s0, r_ds, r_z, r_d1, r_d2,
     if nw < 3 or nr < 3 or len(w_d1) != nw or len(r_d1) != nr or out.shape[0] < MAX_PATCHES \
             or out.shape[1] < NFIELDS or not (w_ds > 0.0 and r_ds > 0.0):
         return -1
-    cg = math.cos(roll)
-    sg = math.sin(roll)
-    tpsi = math.tan(yaw)
-    cpsi = math.cos(yaw)
-    spsi = math.sin(yaw)
-    zc = r0 + dz
+    cg, sg, tpsi, cpsi, spsi, zc = _pose(roll, yaw, r0, dz)
     r_end = r_s0 + r_ds * (nr - 1)
     i_lo, i_hi = _index_range(nw, w_s0, w_ds, r_s0, r_end, r0, u, sg, spsi)
     use_cache = False

@@ -117,7 +117,7 @@ def plan_status(store: ResultStore) -> dict[UnitKey, str | None]:
 
 
 def incompleteness(store: ResultStore) -> str:
-    """"" for a study whose every planned unit has run and succeeded; else a short account
+    """Empty for a study whose every planned unit has run and succeeded; else a short account
     (``"41 of 90 units ok, 45 pending, 4 failed"``) for the ETC's table, figure and legend."""
     status = plan_status(store)
     counts = Counter(status.values())

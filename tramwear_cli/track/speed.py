@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 from tramwear_cli.profiles.geometry import HALF_CONTACT_SPACING_M
+from tramwear_cli.vehicle.parameters import GRAVITY_MPS2
 
 DEFAULT_LATERAL_ACCELERATION_MPS2 = 0.65
 """Uncompensated lateral acceleration that sets the curving speed (docs/design.md §3)."""
@@ -16,15 +17,14 @@ assumed upper design value, not a cited one); far above it the flange climbs or 
 (90 km/h at R = 60 m, 10 m/s², ends in loss of contact). The shipped speed study's 40 km/h
 (2.1 m/s²) is above it on purpose, to see the trend."""
 
-STANDARD_GRAVITY_MPS2 = 9.80665
-
-
 def lateral_acceleration_mps2(speed_mps: float, curve_radius_m: float | None, cant_mm: float = 0.0) -> float:
-    """Uncompensated lateral acceleration (m/s²) in the track plane: v²/R − g h / (2 L_c), h the
-    cant over the contact-point spacing 2 L_c (the vehicle model's cant angle); 0 on straight track."""
+    """Uncompensated lateral acceleration (m/s²) in the track plane, for a small cant angle φ
+    (cos φ ≈ 1): v²/R − g sin φ with sin φ = h / (2 L_c), h the cant (mm) over the contact-point
+    spacing 2 L_c (the vehicle model's cant angle, ``simulation.vehicle_case.cant_mm_to_rad``);
+    0 on straight track."""
     if curve_radius_m is None:
         return 0.0
-    return speed_mps ** 2 / curve_radius_m - STANDARD_GRAVITY_MPS2 * cant_mm / 1000.0 / (2.0 * HALF_CONTACT_SPACING_M)
+    return speed_mps ** 2 / curve_radius_m - GRAVITY_MPS2 * cant_mm / 1000.0 / (2.0 * HALF_CONTACT_SPACING_M)
 
 
 def curving_speed_mps(curve_radius_m: float, lateral_acceleration_mps2: float = DEFAULT_LATERAL_ACCELERATION_MPS2) -> float:
