@@ -165,10 +165,12 @@ def acceleration_jacobians(inputs: KernelInputs, q0: np.ndarray, v0: np.ndarray,
 
 
 def linearise_state(inputs: KernelInputs, q0: np.ndarray, v0: np.ndarray, *,
-                    with_outputs: bool = True, blocks: bool = True) -> Linearisation:
+                    with_outputs: bool = True, blocks: bool = True, oor_inputs: bool | None = None) -> Linearisation:
     """Jacobians of the accelerations and patch outputs at (q0, v0) (module docstring).
-    ``with_outputs=False``: A_q, A_v only (C, J, G left empty); a state whose patches change
-    under the perturbation is then accepted (the accelerations stay continuous).
+    ``with_outputs=False``: A_q, A_v only (C, G left empty, and J unless ``oor_inputs``); a
+    state whose patches change under the perturbation is then accepted (the accelerations
+    stay continuous). ``oor_inputs`` (default: ``with_outputs``): the accelerations' J, J'
+    per unit radius deviation at each patch, which the harmonic response needs.
     ``blocks``: the structure's matrices plus each wheel's contact differenced alone along
     the coordinates that move it (:class:`WheelBlocks`, the default); False: differences of
     the whole model over every coordinate (:class:`WholeModel`, 4n evaluations; the same to
@@ -187,7 +189,7 @@ def linearise_state(inputs: KernelInputs, q0: np.ndarray, v0: np.ndarray, *,
     n, m, P = len(q0), len(y0), len(layout)
     J, J_rate = np.zeros((n, P)), np.zeros((n, P))
     G, G_rate = np.zeros((m, P)), np.zeros((m, P))
-    for w in range(4 if with_outputs else 0):
+    for w in range(4 if (with_outputs if oor_inputs is None else oor_inputs) else 0):
         k = np.flatnonzero(patch_wheel == w)
         if len(k) == 0:
             continue

@@ -89,6 +89,29 @@ def wheel_wear(lin: Linearisation, Y: np.ndarray, wheel: int, order: float) -> c
     return complex(total)
 
 
+def periodic_start(lin: Linearisation, amplitudes: np.ndarray, orders: np.ndarray,
+                   phases: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(δq, δv)``: the steady harmonic response (module docstring) to the OOR
+    ``Δr_w(β) = Σ_k A_wk cos(θ_wk β + φ_wk)`` of each wheel w at the instant where every rolling
+    angle β is 0, the start of a time-domain run (``simulation.runs.run``). ``amplitudes``,
+    ``orders``, ``phases``: (4, m) (m, -, rad). A run started at (q0 + δq, v0 + δv) with the OOR
+    at full amplitude has only the nonlinear remainder of the response left to decay. An
+    order-0 term (a constant radius offset) has no harmonic response and is left out."""
+    n = lin.A_q.shape[0]
+    X = np.zeros(n, dtype=complex)
+    X_rate = np.zeros(n, dtype=complex)
+    for w in range(4):
+        for amplitude, order, phase in zip(amplitudes[w], orders[w], phases[w]):
+            if amplitude == 0.0 or order == 0.0:
+                continue
+            omega = order * lin.rolling_rate[w]
+            b, _ = lin.input_vectors(w, order)
+            x = (amplitude * np.exp(1j * phase)) * np.linalg.solve(dynamic_matrix(lin, omega), b)
+            X += x
+            X_rate += 1j * omega * x
+    return X.real, X_rate.real
+
+
 def tendency_curve(lin: Linearisation, wheel: int, frequencies_hz: np.ndarray,
                    inputs: KernelInputs | None = None) -> np.ndarray:
     """E at each frequency (Hz) of OOR on ``wheel`` (own wear), orders θ = ω / Ω_e.
@@ -127,4 +150,5 @@ def tendency_curve(lin: Linearisation, wheel: int, frequencies_hz: np.ndarray,
     return -wear.real
 
 
-__all__ = ["HarmonicResponse", "OUT", "dynamic_matrix", "harmonic_response", "tendency_curve", "wheel_wear"]
+__all__ = ["HarmonicResponse", "OUT", "dynamic_matrix", "harmonic_response", "periodic_start", "tendency_curve",
+           "wheel_wear"]

@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from tramwear_cli.scenario.resolution import _BUILTIN_WEAR_MAPS, _PROFILE_KEYS, _SUPPORT_DAMPING_LEAVES
-from tramwear_cli.scenario.schema import SECTIONS
+from tramwear_cli.scenario.schema import SECTIONS, resolved_transient_s
 from tramwear_cli.scenario.value_forms import _canonical
 
 CASE_ID_LENGTH = 12
@@ -26,6 +26,7 @@ _UNIT_KEYS = ("excitation.orders", "excitation.wheels", "excitation.oor_file")
 _ID_DEFAULTS = {"contact.wear_map": "jendel", "contact.wear_map_velocity_ramp_mps": 0.1,
                 "contact.wear_map_pressure_ramp": 0.1, "solver.force_grid": None, "solver.wear_sample_mm": 0.0,
                 "solver.contact_damping": "explicit", "solver.auto_time_step_max_s": 8.0e-5,
+                "solver.unit_start": "rest",
                 "track.gauge_mm": 1435.0, "track.gauge_measuring_depth_mm": 10.0, "track.inclination": 0.0,
                 "vehicle.flange_back_mm": 1380.0, "vehicle.axle_yaw_misalignment_mrad": [0.0, 0.0],
                 "contact.young_modulus_gpa": 210.0,
@@ -50,6 +51,9 @@ def _case_id(data: dict[str, Any]) -> str:
     for key in _UNIT_KEYS:
         section, leaf = key.split(".")
         del ident[section][leaf]
+    solver = ident["solver"]
+    if solver.get("transient_s") == "auto":   # enters as the wait it resolves to (0.2 s at rest: the ids of before)
+        solver["transient_s"] = resolved_transient_s("auto", solver.get("unit_start", "linear"))
     for key, default in _ID_DEFAULTS.items():
         section, leaf = key.split(".")
         if ident[section][leaf] == default:

@@ -66,6 +66,45 @@ def _time_step(value: object) -> float | str:
 
 TimeStep = Annotated[float | Literal["auto"], PlainValidator(_time_step)]
 
+MAX_TRANSIENT_S = 60.0
+
+REST_START_TRANSIENT_S = 0.2
+"""``solver.transient_s: auto`` of a unit that starts at rest (``solver.unit_start: rest``):
+the OOR is ramped in over its first half (and a lightly damped mode near the excitation
+lengthens it, ``linear.transient``). 0.2 → 0.4 s changed E by 0.2 %."""
+
+LINEAR_START_TRANSIENT_S = 0.05
+"""``solver.transient_s: auto`` of a unit that starts on the linear steady response
+(``solver.unit_start: linear``): what is left to decay is only the difference between the
+linear and the nonlinear response. At R = 60 m (configurations D and A, the solid axle,
+friction IV, 40 km/h; orders 2–40, both front wheels) E after 0.05 s agrees with the rest
+start at twice its transient within 0.032 % of max |E| (the rest start at its own transient:
+within 0.23 %), and with the linear start after 0.2 s within 0.03 % (docs/simulation.md,
+"Start of a unit")."""
+
+
+def _transient(value: object) -> float | str:
+    """``auto`` or a wait in [0, 60] s."""
+    if value == "auto":
+        return "auto"
+    try:
+        t = float(_no_bool(value))
+    except (TypeError, ValueError):
+        raise ValueError(f"expected a time in seconds or 'auto', got {value!r}") from None
+    if not 0.0 <= t <= MAX_TRANSIENT_S:
+        raise ValueError(f"a transient must be between 0 and {MAX_TRANSIENT_S:g} s (or 'auto'), got {value!r}")
+    return t
+
+
+Transient = Annotated[float | Literal["auto"], PlainValidator(_transient)]
+
+
+def resolved_transient_s(transient_s: float | str, unit_start: str) -> float:
+    """``solver.transient_s`` with ``auto`` resolved for ``solver.unit_start``."""
+    if transient_s != "auto":
+        return float(transient_s)
+    return LINEAR_START_TRANSIENT_S if unit_start == "linear" else REST_START_TRANSIENT_S
+
 
 def _orders(value: object) -> list[int]:
     return parse_orders(value)
@@ -336,9 +375,19 @@ class SolverModel(_Section):
     settle_s: Number = Field(0.3, ge=0.0, le=60.0)
     """True dynamics run from the Newton steady state before the OOR is applied (s): a check
     that the state is steady (the steady state itself does not depend on it)."""
-    transient_s: Number = Field(0.2, ge=0.0, le=60.0)
-    """Time after switching the OOR on (ramped in over its first half) before wear is recorded
-    (s). 0.2 → 0.4 s changed E by 0.2 %."""
+    unit_start: Choice(("linear", "rest")) = "linear"
+    """How an OOR run starts from the settled state: ``linear`` (default), on the steady
+    harmonic response of the model linearised there (``linear.response.periodic_start``; the
+    OOR on at full amplitude), so that only the nonlinear remainder has to decay; ``rest``, at
+    the settled state with the OOR ramped in, waiting for the free vibration that switching
+    it on excites (longer where a lightly damped mode is near, ``linear.transient``; the
+    scheme before the key existed, bit for bit). At R = 60 m the linear start agrees with
+    the rest start at twice its transient within 0.032 % of max |E| and waits 0.05 s instead
+    of 0.2–1.5 s (docs/simulation.md, "Start of a unit")."""
+    transient_s: Transient = "auto"
+    """Time after the start before wear is recorded (s), or ``auto`` (default): 0.05 s for
+    ``unit_start: linear``, 0.2 s for ``rest`` (the OOR ramped in over its first half; the
+    shortest wait of the mode rule there). A number is taken as it is."""
     revolutions: Integer = Field(2, ge=1, le=100)
     """Wheel revolutions over which the wear is accumulated and averaged. 2 → 4 changed E by 0.2 %."""
     circumferential_bins: Integer = Field(720, ge=8, le=100_000)
@@ -357,6 +406,10 @@ class SolverModel(_Section):
                 f"fastsim_grid is the finest grid a run uses (the wear's): refine it too, or set force_grid "
                 f"to null for one grid")
         return self
+
+    @property
+    def transient_time_s(self) -> float:
+        return resolved_transient_s(self.transient_s, self.unit_start)
 
 
 class CaseModel(_Section):

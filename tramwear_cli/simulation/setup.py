@@ -93,11 +93,12 @@ class KernelInputs:
     n_bins: int
     revolutions: int
     settle_s: float
-    transient_s: float
+    transient_s: float           # solver.transient_s, ``auto`` resolved
     auto_time_step: bool = False
     auto_time_step_max_s: float = AUTO_TIME_STEP_MAX_S   # solver.auto_time_step_max_s (used with auto_time_step)
     wear_sample_mm: float = 0.0
     implicit_contact: bool = False        # solver.contact_damping: implicit
+    linear_start: bool = False            # solver.unit_start: linear
     contact_velocity_block: tuple | None = None   # (rows, cols, block) of the implicit part, once attached
 
     @property
@@ -229,7 +230,8 @@ def _kernel_inputs(track, operation, vehicle, contact, solver, params: TramParam
         n_bins=int(solver.circumferential_bins),
         revolutions=int(solver.revolutions),
         settle_s=float(solver.settle_s),
-        transient_s=float(solver.transient_s),
+        transient_s=solver.transient_time_s,
+        linear_start=solver.unit_start == "linear",
         auto_time_step=auto_step,
         auto_time_step_max_s=float(solver.auto_time_step_max_s),
         wear_sample_mm=float(solver.wear_sample_mm),

@@ -1,7 +1,8 @@
 """The run recipes of a work unit: what is integrated from a settled state.
 
-- ``recording_run``: the transient (OOR ramped in), then the recording window; the
-  baseline (no OOR, ``units.settle.run_baseline``) and every OOR run are one;
+- ``recording_run``: the transient, then the recording window, from the linear steady
+  response to the run's OOR (``solver.unit_start: linear``) or from rest with the OOR
+  ramped in; the baseline (no OOR, ``units.settle.run_baseline``) and every OOR run are one;
 - ``unit_runs``: the OOR runs of a unit's orders on its excited wheel, each with its own
   transient (``transient_for``); for ``solver.method: linear`` the unit's finished rows from
   the case's linearisation instead (``units.linear``);
@@ -19,6 +20,7 @@ import numpy as np
 import pandas as pd
 from threadpoolctl import threadpool_limits  # one BLAS thread: same bits in every process (units.settle)
 
+from tramwear_cli.linear.response import periodic_start
 from tramwear_cli.linear.transient import transient_s as unit_transient_s
 from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.simulation import layout as L
@@ -29,17 +31,40 @@ from tramwear_cli.units.linear import is_linear, linear_rows, linearisation_from
 from tramwear_cli.units.state import SettledState
 
 
-def recording_run(inputs: KernelInputs, q, v, oor_amp=None, oor_order=None,
+def recording_run(inputs: KernelInputs, settled: SettledState, oor_amp=None, oor_order=None,
                   transient: float | None = None, harmonics=None) -> RunOutput:
-    """Transient (with the OOR ramped in over the first half of ``solver.transient_s``),
-    then the recording window. ``oor_amp``, ``oor_order``: (4,) amplitude (m) and order of
-    the OOR of each wheel; ``harmonics``: (amplitudes, orders, phases), each (4, m), of an
-    arbitrary OOR per wheel; ``transient``: its length (s), default ``solver.transient_s``."""
+    """The transient, then the recording window, from the settled state. ``oor_amp``,
+    ``oor_order``: (4,) amplitude (m) and order of the OOR of each wheel; ``harmonics``:
+    (amplitudes, orders, phases), each (4, m), of an arbitrary OOR per wheel; ``transient``:
+    its length (s), default ``solver.transient_s``. With ``solver.unit_start: linear`` the run
+    starts on the linear steady response to that OOR, at full amplitude (``start_state``);
+    with ``rest`` at the settled state, the OOR ramped in over the first half of
+    ``solver.transient_s``."""
     n_transient = int(round((inputs.transient_s if transient is None else transient) / inputs.dt))
     n_record = recording_steps(inputs, inputs.revolutions)
+    q, v = start_state(inputs, settled, oor_amp, oor_order, harmonics)
     return run(inputs, q, v, n_transient + n_record, oor_amp=oor_amp, oor_order=oor_order,
-               ramp_s=0.5 * inputs.transient_s, record_from_step=n_transient,
+               ramp_s=0.0 if inputs.linear_start else 0.5 * inputs.transient_s, record_from_step=n_transient,
                revolutions=inputs.revolutions, harmonics=harmonics)
+
+
+def start_state(inputs: KernelInputs, settled: SettledState, oor_amp=None, oor_order=None,
+                harmonics=None) -> tuple[np.ndarray, np.ndarray]:
+    """Where a recording run starts: the settled state, plus for ``solver.unit_start: linear``
+    the linear steady response to the run's OOR at the instant its rolling angles are 0
+    (``linear.response.periodic_start``, with the linear model the settling kept)."""
+    if not inputs.linear_start:
+        return settled.q, settled.v
+    parts = [np.zeros((4, 0))] * 3
+    if oor_amp is not None:
+        parts = [np.hstack([p, np.asarray(x, dtype=float).reshape(4, 1)])
+                 for p, x in zip(parts, (oor_amp, oor_order, np.zeros(4)))]
+    if harmonics is not None:
+        parts = [np.hstack([p, np.asarray(h, dtype=float)]) for p, h in zip(parts, harmonics)]
+    if not np.any(parts[0]):
+        return settled.q, settled.v
+    dq, dv = periodic_start(settled.response_model(), *parts)
+    return settled.q + dq, settled.v + dv
 
 
 def spectrum_run(case: CaseModel | dict, settled: SettledState, amplitudes_m, orders, phases_rad) -> RunOutput:
@@ -48,7 +73,7 @@ def spectrum_run(case: CaseModel | dict, settled: SettledState, amplitudes_m, or
     wheel reproduces that order's ETC unit bit for bit (tests/simulation/test_oor_kernel.py)."""
     inputs = settled.inputs(case)
     harmonics = tuple(np.ascontiguousarray(np.atleast_2d(a), dtype=np.float64) for a in (amplitudes_m, orders, phases_rad))
-    return recording_run(inputs, settled.q, settled.v, harmonics=harmonics)
+    return recording_run(inputs, settled, harmonics=harmonics)
 
 
 def oor_wear(case: CaseModel | dict, settled: SettledState, amplitudes_m, orders,
@@ -58,14 +83,18 @@ def oor_wear(case: CaseModel | dict, settled: SettledState, amplitudes_m, orders
     ``transient`` (s): a longer wait before recording than ``solver.transient_s``; the
     baseline's own window is the same in every case (no OOR, a steady state)."""
     inputs = settled.inputs(case)
-    out = recording_run(inputs, settled.q, settled.v, np.asarray(amplitudes_m, dtype=float),
+    out = recording_run(inputs, settled, np.asarray(amplitudes_m, dtype=float),
                         np.asarray(orders, dtype=float), transient)
     return out.wear_per_revolution() - settled.baseline_wear, out
 
 
 def transient_for(inputs: KernelInputs, settled: SettledState, wheel: int, order: float) -> float:
-    """The transient (s) of a unit: ``solver.transient_s``, longer where a lightly damped
-    in-curve mode lies near the excitation frequency θ Ω_w / 2π (``linear.transient``)."""
+    """The transient (s) of a unit: ``solver.transient_s``; starting at rest, longer where a
+    lightly damped in-curve mode lies near the excitation frequency θ Ω_w / 2π
+    (``linear.transient``). Starting on the linear response, switching the OOR on excites
+    no free vibration to wait for (``solver.unit_start``)."""
+    if inputs.linear_start:
+        return inputs.transient_s
     rate = inputs.params.spin_rate + float(inputs.spin_row[wheel] @ settled.v)
     f = order * rate / (2 * np.pi)
     return unit_transient_s(f, settled.mode_frequency_hz, settled.mode_growth_1ps,
@@ -113,7 +142,7 @@ def unit_runs(case: CaseModel | dict, settled: SettledState, wheel: str, orders)
     for order in orders:
         t0 = time.perf_counter()
         transient = transient_for(inputs, settled, w_exc, float(order))
-        out = recording_run(inputs, settled.q, settled.v, amp, np.full(4, float(order)), transient)
+        out = recording_run(inputs, settled, amp, np.full(4, float(order)), transient)
         runs.append(OrderRun(int(order), transient, time.perf_counter() - t0, out))
     return UnitRuns(wheel, runs, amplitude_m=float(case.excitation.amplitude_m),
                     speed_mps=float(inputs.params.speed), time_step_s=inputs.dt, n_bins=inputs.n_bins)

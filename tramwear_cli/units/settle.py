@@ -5,7 +5,10 @@ Newton's method on the steady-state equations, a check in the true dynamics), ch
 it is dynamically stable and within the integrator's step limit (``linear.stability``),
 linearises it once for ``solver.method: linear`` (``units.linear``) and runs the baseline
 from it (``run_baseline``, a recording run without OOR: ``units.recipes``).
-``SimulationFailure`` is the work functions' error: a case or unit that cannot be simulated.
+For ``solver.unit_start: linear`` the stability check's linearisation keeps what the
+harmonic response needs (``SettledState.response``), from which every OOR run starts
+(``units.recipes``). ``SimulationFailure`` is the work functions' error: a case or unit that
+cannot be simulated.
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ from tramwear_cli.simulation.setup import KernelInputs, kernel_inputs
 from tramwear_cli.linear.steady import steady_state
 from tramwear_cli.units.linear import case_arrays, is_linear
 from tramwear_cli.units.recipes import recording_run
-from tramwear_cli.units.state import SettledState
+from tramwear_cli.units.state import RESPONSE_ARRAYS, SettledState
 
 SETTLE_EXTRA_DAMPING_1PS = 10.0
 """Mass-proportional damping (1/s) added to every bounded coordinate during the dynamic
@@ -107,13 +110,17 @@ def settle_case(case: CaseModel | dict, baseline: bool = True, curves: bool = Tr
     except (KeyError, ValueError) as exc:
         raise SimulationFailure(f"case could not be set up: {exc}") from exc
     q, v, steady = steady_curving_state(inputs)
-    lin = None
+    lin = start = None
     if is_linear(case):   # one linearisation for the stability check and the ETC
         try:
             lin = linearise_state(inputs, q, v)
         except PatchMismatch as exc:
             raise SimulationFailure(f"linearisation: {exc}; use solver.method: time") from exc
-    mode_f, mode_sigma, dt, block = _check_stability(inputs, q, v, steady, None if lin is None else (lin.A_q, lin.A_v))
+    elif inputs.linear_start:   # the stability check's, with what the OOR runs start from
+        start = linearise_state(inputs, q, v, with_outputs=False, oor_inputs=True)
+    jacobians = lin or start
+    mode_f, mode_sigma, dt, block = _check_stability(inputs, q, v, steady,
+                                                     None if jacobians is None else (jacobians.A_q, jacobians.A_v))
     inputs = inputs.at_time_step(dt).with_contact_velocity_block(*block)
     n_dynamic = max(1, int(round(inputs.settle_s / inputs.dt)))
     settled = run(inputs, q, v, n_dynamic)
@@ -125,7 +132,8 @@ def settle_case(case: CaseModel | dict, baseline: bool = True, curves: bool = Tr
         patches=settled.patches, n_patches=settled.n_patches, residual_rate=residual,
         wall_time_s=time.perf_counter() - t0, mode_frequency_hz=mode_f, mode_growth_1ps=mode_sigma,
         linear=case_arrays(lin, case, inputs, curves=curves) if lin is not None else {}, time_step_s=inputs.dt,
-        contact_velocity=block if inputs.implicit_contact else None)
+        contact_velocity=block if inputs.implicit_contact else None,
+        response={} if start is None else {name: np.asarray(getattr(start, name)) for name in RESPONSE_ARRAYS})
     return run_baseline(case, state) if baseline else state
 
 
@@ -139,7 +147,7 @@ def run_baseline(case: CaseModel | dict, state: SettledState) -> SettledState:
     if is_linear(case):
         wear, stats = np.zeros((4, inputs.n_bins)), np.zeros((4, L.S_SIZE))
     else:
-        baseline = recording_run(inputs, state.q, state.v)
+        baseline = recording_run(inputs, state)
         _check(baseline, "baseline run")
         wear, stats = baseline.wear_per_revolution(), baseline.stats
     return dataclasses.replace(state, baseline_wear=wear, baseline_stats=stats,

@@ -2,8 +2,9 @@
 
 ``SettledState`` is what settling a case gives (``units.settle``): the steady curving state,
 its contact patches, the in-curve modes, for ``solver.method: linear`` the linearisation
-(``units.linear``) and, once ``run_baseline`` has run, the no-OOR baseline over the
-recording window. ``save`` and ``load`` are its file in the result store
+(``units.linear``), for ``solver.unit_start: linear`` the linear model an OOR run starts from
+(``response``) and, once ``run_baseline`` has run, the no-OOR baseline over the recording
+window. ``save`` and ``load`` are its file in the result store
 (``settled/<case id>.npz``; ``DIR/settled.npz`` of ``tramwear evolve``).
 """
 
@@ -14,11 +15,16 @@ from pathlib import Path
 
 import numpy as np
 
+from tramwear_cli.linear.jacobian import Linearisation
 from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.simulation.setup import KernelInputs, kernel_inputs
 
 _CONTACT_VELOCITY_KEYS = ("contact_velocity.rows", "contact_velocity.cols", "contact_velocity.block")
 """The file's keys of ``SettledState.contact_velocity``."""
+
+RESPONSE_ARRAYS = ("A_q", "A_v", "J", "J_rate", "patch_wheel", "patch_phase", "rolling_rate")
+"""What the harmonic response needs of a linearisation (``linear.response.periodic_start``):
+``SettledState.response``, for ``solver.unit_start: linear`` (``response.<name>`` in the file)."""
 
 
 @dataclass(eq=False)
@@ -41,6 +47,19 @@ class SettledState:
     info: dict = field(default_factory=dict)
     time_step_s: float = 0.0   # the step settling ended with (``solver.time_step_s: auto``); 0: unknown
     contact_velocity: tuple | None = None   # (rows, cols, block) the integrator takes implicitly (``units.settle``)
+    response: dict = field(default_factory=dict)   # solver.unit_start linear: ``RESPONSE_ARRAYS`` of the state
+
+    def response_model(self) -> Linearisation:
+        """The linear model of ``response`` (without the patch outputs), for the harmonic
+        response an OOR run starts from."""
+        if not self.response:
+            raise ValueError(f"settled state of case {self.case_id} has no linear response model "
+                             f"(solver.unit_start: linear needs one): settle the case again")
+        empty = np.zeros((0, len(self.q)))
+        kw = {name: np.asarray(self.response[name]) for name in RESPONSE_ARRAYS}
+        kw["patch_wheel"] = kw["patch_wheel"].astype(int)
+        return Linearisation(q0=self.q, v0=self.v, C_q=empty, C_v=empty, G=np.zeros((0, len(kw["patch_wheel"]))),
+                             G_rate=np.zeros((0, len(kw["patch_wheel"]))), y0=np.zeros(0), dof_labels=(), **kw)
 
     def inputs(self, case: CaseModel | dict) -> KernelInputs:
         """The kernel inputs of ``case`` (the case this state was settled from) at the step
@@ -61,7 +80,8 @@ class SettledState:
                  mode_frequency_hz=self.mode_frequency_hz, mode_growth_1ps=self.mode_growth_1ps,
                  time_step_s=np.array(self.time_step_s),
                  **({} if self.contact_velocity is None else dict(zip(_CONTACT_VELOCITY_KEYS, self.contact_velocity))),
-                 **{f"linear.{k}": a for k, a in self.linear.items()})
+                 **{f"linear.{k}": a for k, a in self.linear.items()},
+                 **{f"response.{k}": a for k, a in self.response.items()})
         tmp.replace(path)
 
     @classmethod
@@ -76,4 +96,5 @@ class SettledState:
                        linear={k[7:]: d[k] for k in d.files if k.startswith("linear.")},
                        time_step_s=float(d["time_step_s"]) if "time_step_s" in d else 0.0,
                        contact_velocity=(tuple(d[k] for k in _CONTACT_VELOCITY_KEYS)
-                                         if _CONTACT_VELOCITY_KEYS[0] in d else None))
+                                         if _CONTACT_VELOCITY_KEYS[0] in d else None),
+                       response={k[9:]: d[k] for k in d.files if k.startswith("response.")})
