@@ -162,12 +162,12 @@ def test_superposition_against_a_simultaneous_run_of_the_real_simulation():
     """The combination rests on superposition (docs/design.md §2: linear in the small OOR). Check it
     on the real simulation of a solid axle (R = 60 m, case D, short solver settings, ~40 s):
     OOR A0 cos(θβ) on both front wheels at once gives the E that the transfer measured with
-    one excited wheel at a time predicts for ψ = 0 (measured: within 0.04 % of max |E|; the
-    direct run must use the units' transient, else it is off by 3.4 %)."""
+    one excited wheel at a time predicts for ψ = 0 (measured: within 0.036 % of max |E|, 0.04 %
+    at the rest start; the direct run must start and wait as the units do: at the rest start with
+    ``solver.transient_s`` instead of the units' transient it was off by 3.4 %)."""
     from tramwear_cli.etc import fourier_coefficient, harmonic_deviation
     from tramwear_cli.scenario import scenario_from_dict
-    from tramwear_cli.simulation.runs import recording_steps, run
-    from tramwear_cli.units.recipes import transient_for
+    from tramwear_cli.units.recipes import recording_run, transient_for
     from tramwear_cli.units.work import run_unit, settle_case
 
     raw = {"name": "superposition", "base": {
@@ -179,14 +179,12 @@ def test_superposition_against_a_simultaneous_run_of_the_real_simulation():
     rows = pd.concat([run_unit(case, settled, w, [12, 24]) for w in ("front_outer", "front_inner")])
     rows["case_id"] = case["case_id"]
     inputs = settled.inputs(case)   # at the step the units ran with (solver.time_step_s: auto)
-    n_record = recording_steps(inputs, inputs.revolutions)
     for order in (12, 24):
         H = transfer_matrix(rows, order, ("front_outer", "front_inner"))
         # the units' transient (longer near lightly damped modes; one spin rate on a solid axle)
-        n_transient = int(round(transient_for(inputs, settled, 0, float(order)) / inputs.dt))
-        both = run(inputs, settled.q, settled.v, n_transient + n_record, oor_amp=np.array([A0, A0, 0.0, 0.0]),
-                   oor_order=np.array([order, order, 0.0, 0.0]), ramp_s=0.5 * inputs.transient_s,
-                   record_from_step=n_transient, revolutions=inputs.revolutions)
+        # and the units' start (solver.unit_start: on the linear response to both wheels' OOR)
+        both = recording_run(inputs, settled, np.array([A0, A0, 0.0, 0.0]), np.array([order, order, 0.0, 0.0]),
+                             transient_for(inputs, settled, 0, float(order)))
         assert both.ok, both.reason
         wear = both.wear_per_revolution() - settled.baseline_wear
         a_hat = fourier_coefficient(harmonic_deviation(order, inputs.n_bins, A0), order)

@@ -78,9 +78,8 @@ LINEAR_START_TRANSIENT_S = 0.05
 (``solver.unit_start: linear``): what is left to decay is only the difference between the
 linear and the nonlinear response. At R = 60 m (configurations D and A, the solid axle,
 friction IV, 40 km/h; orders 2–40, both front wheels) E after 0.05 s agrees with the rest
-start at twice its transient within 0.032 % of max |E| (the rest start at its own transient:
-within 0.23 %), and with the linear start after 0.2 s within 0.03 % (docs/simulation.md,
-"Start of a unit")."""
+start at twice its transient within 0.034 % of max |E| (the rest start at its own transient:
+within 0.23 %); without the wait, within 0.072 % (docs/simulation.md, "Start of a unit")."""
 
 
 def _transient(value: object) -> float | str:
@@ -382,7 +381,7 @@ class SolverModel(_Section):
     the settled state with the OOR ramped in, waiting for the free vibration that switching
     it on excites (longer where a lightly damped mode is near, ``linear.transient``; the
     scheme before the key existed, bit for bit). At R = 60 m the linear start agrees with
-    the rest start at twice its transient within 0.032 % of max |E| and waits 0.05 s instead
+    the rest start at twice its transient within 0.034 % of max |E| and waits 0.05 s instead
     of 0.2–1.5 s (docs/simulation.md, "Start of a unit")."""
     transient_s: Transient = "auto"
     """Time after the start before wear is recorded (s), or ``auto`` (default): 0.05 s for

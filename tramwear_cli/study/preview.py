@@ -26,15 +26,16 @@ from tramwear_cli.study.costs import machine_costs, scenario_method
 from tramwear_cli.study.executor import pending_units, plan_units
 from tramwear_cli.study.store import ResultStore, UnitKey
 
-DEFAULT_UNIT_S = 1.21
-"""Wall time of one work unit without measurements: the median r60 unit (≈ 1 s simulated,
-default solver, the automatic step of 1.2e-4 s) in a ``--jobs 2`` study on the 2-core
-development machine, idle (alone on one core a unit takes 1.1–1.2 s; README, "Run time")."""
+DEFAULT_UNIT_S = 0.91
+"""Wall time of one work unit without measurements: the median r60 unit (0.73 s simulated,
+default solver: the linear start and the automatic step of 1.2e-4 s) in a ``--jobs 2`` study
+on the 2-core development machine, idle (alone on one core a unit takes 0.90 s; README,
+"Run time")."""
 
-DEFAULT_SETTLE_S = 4.1
+DEFAULT_SETTLE_S = 2.9
 """Wall time of settling one case without measurements, in the same study: relaxation,
-Newton's method, the stability check and the choice of the step, the settle run (2.9 s) and
-the no-OOR baseline run (≈ 1.2 s), beside the workers' first units (README, "Run time")."""
+Newton's method, the stability check and the choice of the step, the settle run and the
+no-OOR baseline run (≈ 0.8 s), beside the workers' first units (README, "Run time")."""
 
 START_UP_S = 3.0
 """Worker start-up with the compiled kernels cached (imports and loading them); the very
