@@ -120,3 +120,21 @@ def _assert_complete_files_only(store: ResultStore) -> None:
     assert not [p for p in store.root.rglob("*") if ".tmp" in p.name]
     for path in store.units_dir.rglob("*.parquet"):
         assert len(pd.read_parquet(path)) == 4
+
+
+@needs_dask
+def test_the_local_cluster_runs_its_periodic_work_rarely():
+    """The cluster the tool starts has its own periodic work made rare (backends.dask.QUIET_CLUSTER):
+    the workers run with those settings and the scheduler steals no work."""
+    import dask
+
+    from tramwear_cli.study.backends.dask import QUIET_CLUSTER, DaskBackend
+
+    backend = DaskBackend(1, FAKE, None, None)
+    try:
+        backend._ready()
+        on_workers = backend.client.run(lambda: {key: dask.config.get(key) for key in QUIET_CLUSTER})
+        assert list(on_workers.values()) == [QUIET_CLUSTER]
+        assert "stealing" not in backend.cluster.scheduler.extensions
+    finally:
+        backend.close()

@@ -32,6 +32,19 @@ GIL and the busy worker's event loop did not answer until the unit ended (seen: 
 per stolen unit). The integrator now releases the GIL; one task per thread still leaves
 nothing to steal back."""
 
+QUIET_CLUSTER = {
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.scheduler.work-stealing": False,
+}
+"""The local cluster's own periodic work, made rare: the event-loop tick (20 ms by default),
+the system monitor (0.5 s), the workers' memory monitor (0.1 s) and work stealing (0.1 s;
+nothing to steal with one task per worker thread in flight, ``WORKER_SATURATION``). On two
+cores they took CPU from the units: the full r60 took 55.4 s with Dask's defaults and 52.5 s
+with these (medians of 3, interleaved; docs/performance.md "Dask"). None of them changes
+what a task computes."""
+
 try:
     from distributed import WorkerPlugin as _PluginBase
 except ImportError:  # DaskBackend() then says what to install (check_dask)
@@ -93,7 +106,7 @@ class DaskBackend(Backend):
 
         try:
             with dask.config.set({"distributed.nanny.pre-spawn-environ": dict(WORKER_ENV),
-                                  "distributed.scheduler.worker-saturation": WORKER_SATURATION}):
+                                  "distributed.scheduler.worker-saturation": WORKER_SATURATION, **QUIET_CLUSTER}):
                 self.cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True,
                                             dashboard_address=":0", silence_logs=logging.ERROR)
             self.client = Client(self.cluster)
