@@ -15,7 +15,8 @@ from tramwear_cli.commands.common import EXIT_USER_ERROR, help_text
 
 
 def report(
-    results: List[Path] = typer.Argument(..., help="Result stores, or folders holding several.", show_default=False),
+    results: List[Path] = typer.Argument(..., metavar="STORE", help="Result stores, or folders holding several.",
+                                        show_default=False),
     out: Optional[Path] = typer.Option(None, "--out", help="Report folder (default: results/report)."),
     compare: List[str] = typer.Option([], "--compare", metavar="NAME,NAME",
                                       help="Scenario names to draw together in one jointly normalised figure, "

@@ -64,7 +64,7 @@ def _fail(message: str, code: int = EXIT_USER_ERROR) -> typer.Exit:
 
 
 def validate(
-    files: List[Path] = typer.Argument(..., help="Scenario YAML files to check.", show_default=False),
+    files: List[Path] = typer.Argument(..., metavar="FILE", help="Scenario YAML files to check.", show_default=False),
     set_: List[str] = typer.Option([], "--set", metavar="KEY=VALUE",
                                    help="Override a base key as `run` would, e.g. vehicle.axle_stiffness_factor=1.5."),
     sweep: List[str] = typer.Option([], "--sweep", metavar="KEY=V1,V2",
@@ -232,7 +232,8 @@ def run(
 
 
 def etc(
-    results: List[Path] = typer.Argument(..., help="Result stores, or folders holding several.", show_default=False),
+    results: List[Path] = typer.Argument(..., metavar="STORE", help="Result stores, or folders holding several.",
+                                        show_default=False),
     out: Optional[Path] = typer.Option(None, "--out", help="Folder for the figures (default: <store>/figures)."),
     normalize: Normalize = typer.Option(Normalize.joint, "--normalize",
                                         help="Scale E so that the largest |E| of a figure's curves is 1 (joint: "
