@@ -7,7 +7,10 @@ the dry run used constants measured on the development machine, off by 1.4–3.5
 of seconds and of milliseconds), the median wall time of the units it computed and of its
 settlings (timed after the kernels were loaded or compiled, ``study.tasks``) to a small JSON
 file of the machine, keeping the last ``MAX_RUNS`` per method; the estimate takes the median
-of those medians.
+of those medians. Each run is recorded with the code version that made it (the case cache's,
+``study.cache.code_version``), and the estimate takes only the runs of the current code where
+there are any: a change that makes units faster or slower (the linear start: 1.21 → 0.91 s
+per r60 unit) does not leave the estimates at the old costs for the next twenty runs.
 
 Where: the environment variable ``TRAMWEAR_COSTS`` (a file, or ``off``), else
 ``$XDG_STATE_HOME/tramwear/costs.json`` (``~/.local/state/tramwear/costs.json``). Reading or
@@ -37,7 +40,8 @@ MAX_RUNS = 20
 class MachineCosts(NamedTuple):
     unit_s: float | None     # median of the runs' unit medians (None: no run computed units)
     settle_s: float | None   # median of the runs' settle medians (None: no run settled)
-    runs: int                # runs of this method on record
+    runs: int                # runs of this method on record that the medians are of
+    current_code: bool = False   # those runs were made by the current code version
 
 
 def record_path() -> Path | None:
@@ -57,8 +61,9 @@ def _read(path: Path) -> dict:
     return data if isinstance(data, dict) else {}
 
 
-def record_run(method: str, unit_walls_s: list[float], settle_walls_s: list[float]) -> None:
-    """Add a run's medians for ``method`` to the record (nothing if it computed nothing)."""
+def record_run(method: str, unit_walls_s: list[float], settle_walls_s: list[float], code: str | None = None) -> None:
+    """Add a run's medians for ``method`` to the record (nothing if it computed nothing),
+    made by the code version ``code``."""
     path = record_path()
     if path is None or not (unit_walls_s or settle_walls_s):
         return
@@ -67,7 +72,7 @@ def record_run(method: str, unit_walls_s: list[float], settle_walls_s: list[floa
     runs.append({"utc": utc_now(),
                  "unit_s": statistics.median(unit_walls_s) if unit_walls_s else None, "units": len(unit_walls_s),
                  "settle_s": statistics.median(settle_walls_s) if settle_walls_s else None,
-                 "settles": len(settle_walls_s)})
+                 "settles": len(settle_walls_s), "code": code})
     data[method] = runs
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -76,16 +81,19 @@ def record_run(method: str, unit_walls_s: list[float], settle_walls_s: list[floa
         pass   # a record that cannot be written only leaves the estimates to the defaults
 
 
-def machine_costs(method: str) -> MachineCosts:
-    """The record's medians for ``method`` (None where no run on record measured them)."""
+def machine_costs(method: str, code: str | None = None) -> MachineCosts:
+    """The record's medians for ``method`` (None where no run on record measured them): of the
+    runs made by the code version ``code`` if there are any, else of all."""
     path = record_path()
     runs = [r for r in (_read(path).get(method, []) if path is not None else []) if isinstance(r, dict)]
+    current = [r for r in runs if code is not None and r.get("code") == code]
+    runs = current or runs
 
     def median(key: str) -> float | None:
         values = [float(r[key]) for r in runs if isinstance(r.get(key), (int, float)) and r[key] > 0]
         return statistics.median(values) if values else None
 
-    return MachineCosts(median("unit_s"), median("settle_s"), len(runs))
+    return MachineCosts(median("unit_s"), median("settle_s"), len(runs), bool(current))
 
 
 def scenario_method(cases: Sequence[dict]) -> str:

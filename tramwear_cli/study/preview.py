@@ -21,9 +21,9 @@ from pathlib import Path
 import pyarrow.parquet as pq
 
 from tramwear_cli.scenario import Scenario, ScenarioError, load_scenario
-from tramwear_cli.study.cache import CaseCache
+from tramwear_cli.study.cache import CaseCache, code_version
 from tramwear_cli.study.costs import machine_costs, scenario_method
-from tramwear_cli.study.executor import pending_units, plan_units
+from tramwear_cli.study.executor import DEFAULT_WORK_MODULE, pending_units, plan_units
 from tramwear_cli.study.store import ResultStore, UnitKey
 
 DEFAULT_UNIT_S = 0.91
@@ -49,6 +49,7 @@ class Costs:
     measured_units: int  # units the unit cost is the median of (0: not the store's own)
     measured_settles: int
     machine_runs: int = 0       # runs of this machine's cost record behind what the store lacks
+    machine_current: bool = False   # those runs were made by this code version
     unit_from_machine: bool = False
     settle_from_machine: bool = False
 
@@ -66,7 +67,7 @@ def measured_costs(store: ResultStore | None, method: str = "time") -> Costs:
                 walls.append(float(table.column("wall_time_s")[0].as_py()))
         manifest = store.read_manifest() or {}
         settles = [float(t) for run in manifest.get("runs", []) for t in run.get("settle_wall_times_s", [])]
-    machine = machine_costs(method) if not (walls and settles) else None
+    machine = machine_costs(method, code_version(DEFAULT_WORK_MODULE)) if not (walls and settles) else None
     unit_from_machine = not walls and machine is not None and machine.unit_s is not None
     settle_from_machine = not settles and machine is not None and machine.settle_s is not None
     unit_s = statistics.median(walls) if walls else machine.unit_s if unit_from_machine else DEFAULT_UNIT_S
@@ -74,6 +75,7 @@ def measured_costs(store: ResultStore | None, method: str = "time") -> Costs:
                 else DEFAULT_SETTLE_S)
     return Costs(unit_s=unit_s, settle_s=settle_s, measured_units=len(walls), measured_settles=len(settles),
                  machine_runs=machine.runs if machine is not None else 0,
+                 machine_current=machine is not None and machine.current_code,
                  unit_from_machine=unit_from_machine, settle_from_machine=settle_from_machine)
 
 
@@ -86,7 +88,8 @@ def estimate_wall_s(units: int, settles: int, workers: int, costs: Costs) -> flo
 
 
 def _cost_source(costs: Costs) -> str:
-    machine = f"this machine's earlier runs (median of {costs.machine_runs})"
+    machine = (f"this machine's earlier runs (median of {costs.machine_runs}"
+               + (")" if costs.machine_current else ", made by another version of tramwear)"))
     unit = (f"median of {costs.measured_units} units in the store" if costs.measured_units
             else machine if costs.unit_from_machine else "default: no units measured in the store or on this machine")
     settle = (f"median of {costs.measured_settles} settlings recorded" if costs.measured_settles

@@ -18,7 +18,7 @@ import pandas as pd
 import tramwear_cli
 from tramwear_cli.scenario import Scenario, format_orders
 from tramwear_cli.wheels import WHEELS
-from tramwear_cli.study.cache import configured_dir, open_cache
+from tramwear_cli.study.cache import code_version, configured_dir, open_cache
 from tramwear_cli.study.executor import (
     DEFAULT_JOBS,
     Progress,
@@ -215,13 +215,14 @@ def execute_run(
             )
             store.write_json(store.manifest_path, manifest)
         if summary is not None:
-            record_costs(scenario, summary)
+            record_costs(scenario, summary, code_version(work_module_name(work_module)))
     return summary
 
 
-def record_costs(scenario: Scenario, summary: RunSummary) -> None:
+def record_costs(scenario: Scenario, summary: RunSummary, code: str | None = None) -> None:
     """Add what this run's units and settlings cost to the machine's record (``study.costs``),
-    per solver method: the dry run of a store that has measured nothing yet starts from it."""
+    per solver method and with the code version ``code``: the dry run of a store that has
+    measured nothing yet starts from it."""
     methods = {c.case_id: c.to_dict()["solver"].get("method", "time") for c in scenario.cases()}
     walls: dict[str, list[float]] = {}
     for outcome in summary.outcomes:
@@ -229,7 +230,7 @@ def record_costs(scenario: Scenario, summary: RunSummary) -> None:
             walls.setdefault(methods[outcome.key.case_id], []).append(outcome.wall_time_s)
     settle_method = scenario_method([c.to_dict() for c in scenario.cases()])
     for method in set(walls) | ({settle_method} if summary.settle_wall_times_s else set()):
-        record_run(method, walls.get(method, []), summary.settle_wall_times_s if method == settle_method else [])
+        record_run(method, walls.get(method, []), summary.settle_wall_times_s if method == settle_method else [], code)
 
 
 def cache_record(cache, cache_dir: Path | str | None, use_cache: bool) -> dict[str, Any]:
