@@ -118,7 +118,7 @@ def settle_case(case: CaseModel | dict, baseline: bool = True, curves: bool = Tr
             raise SimulationFailure(f"linearisation: {exc}; use solver.method: time") from exc
     elif inputs.linear_start:   # the stability check's, with what the OOR runs start from
         start = linearise_state(inputs, q, v, with_outputs=False, oor_inputs=True)
-    jacobians = lin or start
+    jacobians = lin if lin is not None else start
     mode_f, mode_sigma, dt, block = _check_stability(inputs, q, v, steady,
                                                      None if jacobians is None else (jacobians.A_q, jacobians.A_v))
     inputs = inputs.at_time_step(dt).with_contact_velocity_block(*block)

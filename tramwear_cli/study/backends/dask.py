@@ -3,8 +3,8 @@
 Without a scheduler address a ``LocalCluster`` of ``jobs`` single-threaded worker processes
 is started (and closed at the end); with one, the tasks go to that cluster. Workers run the
 same tasks as local ones (``study.tasks``) and return the settled states and the units'
-rows; only this process writes the store. A settled state (kilobytes; a linear case's a
-few hundred) goes with each unit task, as to a local worker: a state held on one worker as
+rows; only this process writes the store. A settled state (≈ 0.5 MB with the linear model
+its runs start from) goes with each unit task, as to a local worker: a state held on one worker as
 a Dask future drew the case's units to that worker (the scheduler places a task where its
 inputs are) while the others idled, and a worker's death lost it. A worker plugin imports the work functions
 and loads the compiled kernels once per worker. When a worker dies, the scheduler runs its
