@@ -380,15 +380,20 @@ class SolverModel(_Section):
     OOR on at full amplitude), so that only the nonlinear remainder has to decay; ``rest``, at
     the settled state with the OOR ramped in, waiting for the free vibration that switching
     it on excites (longer where a lightly damped mode is near, ``linear.transient``; the
-    scheme before the key existed, bit for bit). At R = 60 m the linear start agrees with
+    scheme before the key existed, bit for bit with ``revolutions: 2``). At R = 60 m the linear start agrees with
     the rest start at twice its transient within 0.034 % of max |E| and waits 0.05 s instead
     of 0.2–1.5 s (docs/simulation.md, "Start of a unit")."""
     transient_s: Transient = "auto"
     """Time after the start before wear is recorded (s), or ``auto`` (default): 0.05 s for
     ``unit_start: linear``, 0.2 s for ``rest`` (the OOR ramped in over its first half; the
     shortest wait of the mode rule there). A number is taken as it is."""
-    revolutions: Integer = Field(2, ge=1, le=100)
-    """Wheel revolutions over which the wear is accumulated and averaged. 2 → 4 changed E by 0.2 %."""
+    revolutions: Integer = Field(1, ge=1, le=100)
+    """Wheel revolutions over which the wear is accumulated and averaged (default 1). Started on
+    the linear steady response (``unit_start: linear``) a unit's run is periodic in one
+    revolution of its wheel from the start: against 4 revolutions, 1 changes E by at most
+    0.052 % of max |E| and 2 by 0.017 % (r60 D, both front wheels; the solid axle, friction IV,
+    40 km/h, B: ≤ 0.033 %; B's inner order 24 on its nearly undamped rim roll 0.27 %;
+    docs/simulation.md "Start of a unit"). 2 was the default with the rest start (2 → 4: 0.2 %)."""
     circumferential_bins: Integer = Field(720, ge=8, le=100_000)
     """Bins of the circumferential wear grid; bin k covers [2πk/n, 2π(k+1)/n) of material angle."""
     method: Literal["time", "linear"] = "time"

@@ -26,16 +26,16 @@ from tramwear_cli.study.costs import machine_costs, scenario_method
 from tramwear_cli.study.executor import DEFAULT_WORK_MODULE, pending_units, plan_units
 from tramwear_cli.study.store import ResultStore, UnitKey
 
-DEFAULT_UNIT_S = 0.91
-"""Wall time of one work unit without measurements: the median r60 unit (0.73 s simulated,
-default solver: the linear start and the automatic step of 1.2e-4 s) in a ``--jobs 2`` study
-on the 2-core development machine, idle (alone on one core a unit takes 0.90 s; README,
-"Run time")."""
+DEFAULT_UNIT_S = 0.49
+"""Wall time of one work unit without measurements: the median r60 unit (0.39 s simulated,
+default solver: the linear start, one revolution and the automatic step of 1.2e-4 s) in a
+``--jobs 2`` study on the 2-core development machine, idle (alone on one core a unit takes
+0.47 s; README, "Run time")."""
 
-DEFAULT_SETTLE_S = 2.9
+DEFAULT_SETTLE_S = 2.0
 """Wall time of settling one case without measurements, in the same study: relaxation,
 Newton's method, the stability check and the choice of the step, the settle run and the
-no-OOR baseline run (≈ 0.8 s), beside the workers' first units (README, "Run time")."""
+no-OOR baseline run (≈ 0.5 s), beside the workers' first units (README, "Run time")."""
 
 START_UP_S = 3.0
 """Worker start-up with the compiled kernels cached (imports and loading them); the very
