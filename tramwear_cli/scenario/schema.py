@@ -380,9 +380,9 @@ class SolverModel(_Section):
     OOR on at full amplitude), so that only the nonlinear remainder has to decay; ``rest``, at
     the settled state with the OOR ramped in, waiting for the free vibration that switching
     it on excites (longer where a lightly damped mode is near, ``linear.transient``; the
-    scheme before the key existed, bit for bit with ``revolutions: 2``). At R = 60 m the linear start agrees with
-    the rest start at twice its transient within 0.034 % of max |E| and waits 0.05 s instead
-    of 0.2–1.5 s (docs/simulation.md, "Start of a unit")."""
+    scheme before the key existed, bit for bit with ``revolutions: 2``). At R = 60 m the
+    linear start agrees with the rest start at twice its transient within 0.034 % of max |E|
+    and waits 0.05 s instead of 0.2–1.5 s (docs/simulation.md, "Start of a unit")."""
     transient_s: Transient = "auto"
     """Time after the start before wear is recorded (s), or ``auto`` (default): 0.05 s for
     ``unit_start: linear``, 0.2 s for ``rest`` (the OOR ramped in over its first half; the
