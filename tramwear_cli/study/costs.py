@@ -10,7 +10,8 @@ file of the machine, keeping the last ``MAX_RUNS`` per method; the estimate take
 of those medians. Each run is recorded with the code version that made it (the case cache's,
 ``study.cache.code_version``), and the estimate takes only the runs of the current code where
 there are any: a change that makes units faster or slower (the linear start and one
-revolution: 1.21 → 0.49 s per r60 unit) does not leave the estimates at the old costs for the next twenty runs.
+revolution: 1.21 → 0.49 s per r60 unit) does not leave the estimates at the old costs for
+the next twenty runs.
 
 Where: the environment variable ``TRAMWEAR_COSTS`` (a file, or ``off``), else
 ``$XDG_STATE_HOME/tramwear/costs.json`` (``~/.local/state/tramwear/costs.json``). Reading or
