@@ -18,6 +18,7 @@ rim's in that mode).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 from pathlib import Path
 
@@ -41,7 +42,8 @@ def settled_linear(config: str):
 
 
 def rim_roll_mode(model, a_q, a_v, near_hz: float | None = None):
-    """The in-curve mode labelled as the front inner rim's roll (nearest ``near_hz``)."""
+    """The in-curve mode labelled as the front inner rim's roll: the one nearest ``near_hz``,
+    else the least damped."""
     from tramwear_cli.linear.modes import in_curve_modes
 
     modes = [m for m in in_curve_modes(model, a_q, a_v, max_frequency_hz=200.0) if m.label.startswith(RIM_ROLL)]
@@ -51,15 +53,15 @@ def rim_roll_mode(model, a_q, a_v, near_hz: float | None = None):
 
 
 def with_roll_damper(inputs, lin, coefficient: float):
-    """``lin`` with a damper of ``coefficient`` (N m s/rad) on the front inner rim's roll."""
-    import dataclasses
-
+    """``lin`` with a damper of ``coefficient`` (N m s/rad) on the front inner rim's roll:
+    A_v − M⁻¹ c r rᵀ, r the rim map's roll row (rad of rim roll per unit of each coordinate)."""
     r = inputs.structure.rim_map[1][ROLL]
     extra = np.linalg.solve(inputs.model.M, coefficient * np.outer(r, r))
     return dataclasses.replace(lin, A_v=lin.A_v - extra)
 
 
 def largest_e(inputs, lin, wheel: int) -> tuple[float, int, float]:
+    """(E, order, Hz) of the largest own |E| of ``wheel`` over orders 1–45."""
     from tramwear_cli.linear.response import harmonic_response
 
     orders = np.arange(1, 46)

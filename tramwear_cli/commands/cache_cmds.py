@@ -7,17 +7,14 @@ from typing import Optional
 
 import typer
 
-from tramwear_cli.commands.common import add_command, user_error
+from tramwear_cli.commands.common import CACHE_FOLDER_HELP, add_command, user_error
 
 
 def cache(
     clear: bool = typer.Option(False, "--clear", help="Delete the whole case cache (every code version)."),
     prune: bool = typer.Option(False, "--prune", help="Delete the entries of the other code versions (kept "
                                                       "until now, never used again by this code)."),
-    directory: Optional[Path] = typer.Option(None, "--cache", metavar="DIR",
-                                             help="The case cache folder (default: as `tramwear run` finds it: "
-                                                  "$TRAMWEAR_CACHE, else $XDG_CACHE_HOME/tramwear or "
-                                                  "~/.cache/tramwear)."),
+    directory: Optional[Path] = typer.Option(None, "--cache", metavar="DIR", help=CACHE_FOLDER_HELP),
 ) -> None:
     """Show the case cache that `tramwear run` shares between result stores: its folder, and
     per code version (a hash of tramwear's sources and the numpy, scipy and numba versions)

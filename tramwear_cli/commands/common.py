@@ -12,6 +12,10 @@ import typer
 EXIT_USER_ERROR = 2
 """Exit code of a user error (bad file, key, value or option): one message, no traceback."""
 
+CACHE_FOLDER_HELP = ("The case cache folder (default: $TRAMWEAR_CACHE, else $XDG_CACHE_HOME/tramwear or "
+                     "~/.cache/tramwear; TRAMWEAR_CACHE=off turns it off).")
+"""Help of the ``--cache DIR`` option of the commands that use the case cache (``run``, ``cache``)."""
+
 
 def help_text(doc: str | None) -> str:
     """A docstring as help text: paragraphs kept, the lines of each joined (typer would keep

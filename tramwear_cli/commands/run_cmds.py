@@ -14,7 +14,7 @@ from typing import List, Optional
 
 import typer
 
-from tramwear_cli.commands.common import EXIT_USER_ERROR, help_text
+from tramwear_cli.commands.common import CACHE_FOLDER_HELP, EXIT_USER_ERROR, help_text
 from tramwear_cli.scenario import ScenarioError, format_orders, load_scenario, parse_orders
 from tramwear_cli.wheels import WHEELS
 from tramwear_cli.study.executor import DEFAULT_JOBS
@@ -134,10 +134,7 @@ def run(
                                                           "store, and an estimated wall time; run nothing."),
     no_cache: bool = typer.Option(False, "--no-cache", help="Neither read nor write the case cache (the settled "
                                                             "states and units that all result stores share)."),
-    cache: Optional[Path] = typer.Option(None, "--cache", metavar="DIR",
-                                         help="Case cache folder (default: $TRAMWEAR_CACHE, else "
-                                              "$XDG_CACHE_HOME/tramwear or ~/.cache/tramwear; TRAMWEAR_CACHE=off "
-                                              "turns it off)."),
+    cache: Optional[Path] = typer.Option(None, "--cache", metavar="DIR", help=CACHE_FOLDER_HELP),
 ) -> None:
     """Simulate every work unit (case x excited wheel x order) of a scenario into a result store.
 

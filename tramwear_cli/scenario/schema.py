@@ -51,17 +51,25 @@ AUTO_TIME_STEP_MAX_S = 1.2e-4
 with the rule, ``linear.stability.AUTO_TIME_STEP_MAX_S``."""
 
 
-def _time_step(value: object) -> float | str:
-    """``auto`` or a step in (0, 1e-3] s."""
-    if value == "auto":
-        return "auto"
-    try:
-        dt = float(_no_bool(value))
-    except (TypeError, ValueError):
-        raise ValueError(f"expected a time step in seconds or 'auto', got {value!r}") from None
-    if not 0.0 < dt <= MAX_TIME_STEP_S:
-        raise ValueError(f"a time step must be above 0 and at most {MAX_TIME_STEP_S:g} s (or 'auto'), got {value!r}")
-    return dt
+def _auto_or_seconds(what: str, allowed, bounds: str):
+    """A validator of ``auto`` or a number of seconds for which ``allowed(x)`` holds; its
+    errors name ``what`` and the ``bounds``."""
+    def check(value: object) -> float | str:
+        if value == "auto":
+            return "auto"
+        try:
+            x = float(_no_bool(value))
+        except (TypeError, ValueError):
+            raise ValueError(f"expected {what} in seconds or 'auto', got {value!r}") from None
+        if not allowed(x):
+            raise ValueError(f"{bounds} (or 'auto'), got {value!r}")
+        return x
+    return check
+
+
+_time_step = _auto_or_seconds("a time step", lambda dt: 0.0 < dt <= MAX_TIME_STEP_S,
+                              f"a time step must be above 0 and at most {MAX_TIME_STEP_S:g} s")
+"""``auto`` or a step in (0, 1e-3] s."""
 
 
 TimeStep = Annotated[float | Literal["auto"], PlainValidator(_time_step)]
@@ -82,17 +90,9 @@ start at twice its transient within 0.034 % of max |E| (the rest start at its ow
 within 0.23 %); without the wait, within 0.072 % (docs/simulation.md, "Start of a unit")."""
 
 
-def _transient(value: object) -> float | str:
-    """``auto`` or a wait in [0, 60] s."""
-    if value == "auto":
-        return "auto"
-    try:
-        t = float(_no_bool(value))
-    except (TypeError, ValueError):
-        raise ValueError(f"expected a time in seconds or 'auto', got {value!r}") from None
-    if not 0.0 <= t <= MAX_TRANSIENT_S:
-        raise ValueError(f"a transient must be between 0 and {MAX_TRANSIENT_S:g} s (or 'auto'), got {value!r}")
-    return t
+_transient = _auto_or_seconds("a time", lambda t: 0.0 <= t <= MAX_TRANSIENT_S,
+                              f"a transient must be between 0 and {MAX_TRANSIENT_S:g} s")
+"""``auto`` or a wait in [0, 60] s."""
 
 
 Transient = Annotated[float | Literal["auto"], PlainValidator(_transient)]
