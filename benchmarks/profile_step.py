@@ -11,8 +11,9 @@ recording state, and then times each part of a step on that state in compiled lo
 - per wheel: the contact search, the whole contact (search, Hertz, Kalker, creep forces)
   without and with the KTH wear quadrature, and FASTSIM and the wear quadrature alone on
   each of the wheel's patches;
-- one whole step without and with wear, and a recording step on average (the wear is
-  evaluated every ``solver.wear_sample_mm`` of rolling: every 4th step at R = 60 m).
+- one whole step without and with wear (of every wheel, and of the wheels a unit on the front
+  outer wheel evaluates, ``solver.wear_wheels``), and a recording step on average (the wear
+  is evaluated every ``solver.wear_sample_mm`` of rolling: every step at R = 60 m).
 
 Prints a table in µs per call and the share of a recording step. Whole-process figures
 (compile time, a unit's wall time) come from ``bench_work_unit.py``.
@@ -31,10 +32,12 @@ from numba import njit
 from tramwear_cli.contact.fastsim import fastsim_kernel
 from tramwear_cli.contact.kalker import kalker_coefficients_kernel
 from tramwear_cli.scenario import load_scenario
+from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.simulation import kernel as K
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.bundles import excitation
 from tramwear_cli.simulation.runs import run
+from tramwear_cli.units.recipes import unit_wear_wheels
 from tramwear_cli.units.settle import settle_case
 from tramwear_cli.wear.kth import patch_wear_params_kernel
 
@@ -194,6 +197,11 @@ def main() -> None:
     dt = inputs.dt
     step = [_time(_loop_step, q.copy(), v.copy(), 0.0, dt, st, ex, pm, tables, wear, ws, repeat=r)
             for wear in (False, True)]
+    # what a unit on the front outer wheel evaluates (solver.wear_wheels)
+    measured = unit_wear_wheels(CaseModel.from_resolved(case), "front_outer")
+    ex_unit = excitation(inputs.model.n_dof, amp, order, 0.0, inputs.spin_row @ settled.q, wear_wheels=measured)
+    step_unit = _time(_loop_step, q.copy(), v.copy(), 0.0, dt, st, ex_unit, pm, tables, True, ws, repeat=r)
+    unit_wheels = ", ".join(name for name, m in zip(WHEELS, measured) if m)
     print(f"r60 front_outer order {args.order}, wear grid {pm.nx}x{pm.ny}, force grid {pm.force_nx}x{pm.force_ny}, "
           f"dt {dt:g} s, wear every {pm.wear_every} steps while recording, {inputs.model.n_dof} coordinates; "
           f"µs per call, median of 5 loops of {r} calls")
@@ -204,9 +212,12 @@ def main() -> None:
     print(f"  {'one step without / with wear (verlet_step)':<{width}} {step[0]:8.2f} / {step[1]:.2f}")
     print(f"  {'  of which outside the contact (structure, integrator)':<{width}} "
           f"{step[0] - contact_total[0]:8.2f} / {step[1] - contact_total[1]:.2f}")
+    print(f"  {'  with the wear of ' + unit_wheels + ' only (wear_wheels)':<{width}} {step_unit:8.2f}")
     k = max(1, pm.wear_every)
     recording = step[0] + (step[1] - step[0]) / k
-    print(f"  {'a recording step on average (wear every ' + str(k) + ' steps)':<{width}} {recording:8.2f}")
+    recording_unit = step[0] + (step_unit - step[0]) / k
+    print(f"  {'a recording step on average (wear every ' + str(k) + ' steps)':<{width}} {recording:8.2f}"
+          f"   of a unit: {recording_unit:.2f}")
 
 
 if __name__ == "__main__":

@@ -6,3 +6,10 @@ linear curves) take the names from the same place as the vehicle model and the k
 
 WHEELS: tuple[str, ...] = ("front_outer", "front_inner", "rear_outer", "rear_inner")
 """Wheel order of every per-wheel array."""
+
+
+def wheelset_partner(wheel: str) -> str:
+    """The other wheel of ``wheel``'s wheelset (front_outer <-> front_inner, rear_outer <->
+    rear_inner)."""
+    i = WHEELS.index(wheel)
+    return WHEELS[i ^ 1]

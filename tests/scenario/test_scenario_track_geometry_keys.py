@@ -18,9 +18,10 @@ R60_ID = "e04442867b6c"
 """The r60 case id computed by the code of before these keys (commit 0842311), whose integrator
 is today's ``solver.contact_damping: explicit`` with the automatic step's cap of then,
 ``solver.auto_time_step_max_s: 8e-5``, and whose runs started at rest and recorded two
-revolutions, ``solver.unit_start: rest``, ``solver.revolutions: 2`` (``BEFORE``)."""
+revolutions, ``solver.unit_start: rest``, ``solver.revolutions: 2``, and evaluated the wear of
+every wheel, ``solver.wear_wheels: all`` (``BEFORE``)."""
 BEFORE = ["solver.contact_damping=explicit", "solver.auto_time_step_max_s=8e-5", "solver.unit_start=rest",
-          "solver.revolutions=2"]
+          "solver.revolutions=2", "solver.wear_wheels=all"]
 
 DEFAULTS = {"track.gauge_mm": 1435, "track.gauge_measuring_depth_mm": 10, "track.inclination": 0,
             "vehicle.flange_back_mm": 1380, "contact.young_modulus_gpa": 210, "contact.poisson_ratio": 0.3}

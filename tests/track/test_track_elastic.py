@@ -171,10 +171,11 @@ def test_rigid_track_keeps_its_case_id():
     # The dashpot support is the elastic track of before track.support_damping_model existed
     # (same bits): it keeps that id, the one the code gave r60 on the elastic track at 6fdc0be,
     # with the wear evaluated every step, the explicit step of 4e-5 s, the rest start and two
-    # revolutions as then (solver.wear_sample_mm: 0, solver.time_step_s: 4e-5,
-    # solver.contact_damping: explicit, solver.unit_start: rest, solver.revolutions: 2; same bits too).
+    # revolutions and the wear of every wheel as then (solver.wear_sample_mm: 0, solver.time_step_s: 4e-5,
+    # solver.contact_damping: explicit, solver.unit_start: rest, solver.revolutions: 2,
+    # solver.wear_wheels: all; same bits too).
     old_bits = load_scenario("scenarios/r60.yaml", ["track.support=elastic", "track.support_damping_model=viscous",
                                                      "solver.wear_sample_mm=0", "solver.time_step_s=4e-5",
                                                      "solver.contact_damping=explicit", "solver.unit_start=rest",
-                                                     "solver.revolutions=2"])
+                                                     "solver.revolutions=2", "solver.wear_wheels=all"])
     assert old_bits.cases()[0].case_id == "95a87a0651ee"

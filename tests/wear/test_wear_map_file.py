@@ -66,10 +66,11 @@ def test_bad_files_name_file_and_line(tmp_path, body, message):
 
 
 def scenario(tmp_path, contact, every_step=False):
-    # every_step: the wear evaluated every step at the fixed explicit step of 4e-5 s from rest, the rules of before
+    # every_step: the wear of every wheel evaluated every step at the fixed explicit step of
+    # 4e-5 s from rest, the rules of before
     base = {"contact": contact} | ({"solver": {"wear_sample_mm": 0, "time_step_s": 4.0e-5,
                                                "contact_damping": "explicit", "unit_start": "rest",
-                                               "revolutions": 2}}
+                                               "revolutions": 2, "wear_wheels": "all"}}
                                    if every_step else {})
     return scenario_from_dict({"name": "m", "base": base}, source="m.yaml", base_dir=tmp_path)
 

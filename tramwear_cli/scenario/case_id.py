@@ -26,7 +26,7 @@ _UNIT_KEYS = ("excitation.orders", "excitation.wheels", "excitation.oor_file")
 _ID_DEFAULTS = {"contact.wear_map": "jendel", "contact.wear_map_velocity_ramp_mps": 0.1,
                 "contact.wear_map_pressure_ramp": 0.1, "solver.force_grid": None, "solver.wear_sample_mm": 0.0,
                 "solver.contact_damping": "explicit", "solver.auto_time_step_max_s": 8.0e-5,
-                "solver.unit_start": "rest",
+                "solver.unit_start": "rest", "solver.wear_wheels": "all",
                 "track.gauge_mm": 1435.0, "track.gauge_measuring_depth_mm": 10.0, "track.inclination": 0.0,
                 "vehicle.flange_back_mm": 1380.0, "vehicle.axle_yaw_misalignment_mrad": [0.0, 0.0],
                 "contact.young_modulus_gpa": 210.0,
@@ -60,6 +60,8 @@ def _case_id(data: dict[str, Any]) -> str:
             del ident[section][leaf]
     if ident["solver"]["time_step_s"] != "auto":
         ident["solver"].pop("auto_time_step_max_s", None)   # acts on nothing then
+    if ident["solver"].get("method") == "linear":
+        ident["solver"].pop("wear_wheels", None)   # the linear rows give every wheel's wear
     parameters = ident.pop("parameters", {})
     changed = {leaf: v for leaf, v in parameters.items() if _PARAMETER_DEFAULTS.get(leaf, object()) != v}
     if changed:

@@ -371,6 +371,14 @@ class SolverModel(_Section):
     It does not act on the dynamics. The hold attenuates order θ by sinc(θ s / 2r): 0.08 % at
     order 45 for 1 mm (r = 0.32 m). At R = 60 m (4 steps) E moved by < 0.1 % of max |E| against every step.
     Keep it below the bin length (2.8 mm at 720 bins)."""
+    wear_wheels: Choice(("excited", "all")) = "excited"
+    """Wheels whose wear an ETC unit evaluates while it records: ``excited`` (default), the
+    excited wheel, and on a solid axle (``vehicle.wheelset: solid``) also the other wheel of
+    its wheelset, whose wear the coupled ETC takes; ``all``, every wheel (the scheme before the
+    key existed: how one wheel's OOR wears the others). The wear does not act on the dynamics,
+    so the evaluated wheels' rows are the same bit for bit; the other wheels' rows keep their
+    contact statistics and carry NaN wear. At R = 60 m ``excited`` makes a recording step
+    ≈ 25 % cheaper (docs/performance.md)."""
     settle_s: Number = Field(0.3, ge=0.0, le=60.0)
     """True dynamics run from the Newton steady state before the OOR is applied (s): a check
     that the state is steady (the steady state itself does not depend on it)."""

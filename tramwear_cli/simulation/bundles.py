@@ -136,6 +136,7 @@ class Excitation(NamedTuple):
     ramp_time: float          # s; raised-cosine ramp of the OOR from t = 0 (0: none)
     spin_row0: np.ndarray     # (4,) each rim's rotation about its axle at the reference instant
     extra_damping: np.ndarray  # (n,) mass-proportional damping added to each coordinate (1/s)
+    wear_wheels: np.ndarray   # (4,) 1.0 where the run evaluates the wheel's wear while recording, 0.0 not
 
 
 class Workspace(NamedTuple):
@@ -202,10 +203,11 @@ def _f64(a) -> np.ndarray:
 
 
 def excitation(n_dof: int, oor_amp=None, oor_order=None, ramp_time: float = 0.0,
-               spin_row0=None, extra_damping=None, harmonics=None) -> Excitation:
+               spin_row0=None, extra_damping=None, harmonics=None, wear_wheels=None) -> Excitation:
     """An ``Excitation`` with zeros for what is not given (no OOR, no extra damping).
     ``harmonics``: (amplitudes, orders, phases), each (4, m), of further OOR harmonics per
-    wheel (``oor_harmonics``)."""
+    wheel (``oor_harmonics``); ``wear_wheels``: (4,) booleans, the wheels whose wear the run
+    evaluates (default all)."""
     amp, order, phase = harmonics if harmonics is not None else (np.zeros((4, 1)),) * 3
     amp = _f64(np.atleast_2d(amp))
     return Excitation(
@@ -217,4 +219,5 @@ def excitation(n_dof: int, oor_amp=None, oor_order=None, ramp_time: float = 0.0,
         oor_harm_count=np.array([amp.shape[1] if np.any(row != 0.0) else 0 for row in amp], dtype=np.int64),
         ramp_time=float(ramp_time),
         spin_row0=_f64(np.zeros(4) if spin_row0 is None else spin_row0),
-        extra_damping=_f64(np.zeros(n_dof) if extra_damping is None else extra_damping))
+        extra_damping=_f64(np.zeros(n_dof) if extra_damping is None else extra_damping),
+        wear_wheels=_f64(np.ones(4) if wear_wheels is None else np.asarray(wear_wheels, dtype=bool)))

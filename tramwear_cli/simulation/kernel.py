@@ -405,7 +405,7 @@ def accelerations_at(q, v, t, acc, st, ex, pm, tables, with_wear, ws):
         ws.beta[w] = pm.spin_rate * t + disp[4] - ex.spin_row0[w]
         load_rail_state(q, v, st, ws, w)
         ws.n_patches[w] = wheel_contact_kernel(w, disp, vel, ws.beta[w], ramp, st, ex, pm, tables,
-                                               with_wear, ws)
+                                               with_wear and ex.wear_wheels[w] != 0.0, ws)
         add_rim_wrench(st, w, ws.wrench, acc)
         _apply_rail_reaction(acc, st, ws, w)
 
@@ -611,6 +611,15 @@ def record_step(ws, rec, target, block_pos, block_len, evaluated):
             s[S_PATCH_MAX] = n_w
 
 
+@njit(cache=True)
+def _all_recorded(rec):
+    """Whether every wheel has recorded its revolutions."""
+    for w in range(4):
+        if rec.record_state[w, 2] == 0.0:
+            return False
+    return True
+
+
 @njit(cache=True, nogil=True)  # releases the GIL: other threads of the process (the pool's queue feeder) run meanwhile
 def integrate_kernel(q, v, t_start, n_steps, record_from_step, record_revolutions,
                      st, ex, pm, tables, ws, rec):
@@ -620,7 +629,8 @@ def integrate_kernel(q, v, t_start, n_steps, record_from_step, record_revolution
     Recording (wear and contact statistics) starts at step ``record_from_step`` for every
     wheel and ends, per wheel, when its rolling angle has covered ``record_revolutions``
     whole revolutions (the last step is clipped), so every material point of the wheel is
-    passed the same number of times. ``record_revolutions <= 0`` records nothing.
+    passed the same number of times; the run ends when every wheel has (before ``n_steps``,
+    which leaves a margin for the slowest). ``record_revolutions <= 0`` records nothing.
     rec.record_state[w] = (beta at start, 1 while recording, 1 when done).
 
     Wear bookkeeping (docs/design.md §2 step 3): the recording is cut into blocks of
@@ -658,6 +668,8 @@ def integrate_kernel(q, v, t_start, n_steps, record_from_step, record_revolution
             break
         if record_revolutions > 0 and step >= record_from_step:
             record_step(ws, rec, target, block_pos, block_len, with_wear)
+            if _all_recorded(rec):
+                break   # the steps left were the slowest wheel's margin (runs.recording_steps)
     for w in range(4):
         rec.last_n_patches[w] = ws.n_patches[w]
         for k in range(MAX_PATCHES):

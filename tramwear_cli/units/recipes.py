@@ -26,17 +26,18 @@ from tramwear_cli.scenario.schema import CaseModel
 from tramwear_cli.simulation import layout as L
 from tramwear_cli.simulation.runs import RunOutput, recording_steps, run
 from tramwear_cli.simulation.setup import KernelInputs
-from tramwear_cli.wheels import WHEELS
+from tramwear_cli.wheels import WHEELS, wheelset_partner
 from tramwear_cli.units.linear import is_linear, linear_rows, linearisation_from
 from tramwear_cli.units.state import SettledState
 
 
 def recording_run(inputs: KernelInputs, settled: SettledState, oor_amp=None, oor_order=None,
-                  transient: float | None = None, harmonics=None) -> RunOutput:
+                  transient: float | None = None, harmonics=None, wear_wheels=None) -> RunOutput:
     """The transient, then the recording window, from the settled state. ``oor_amp``,
     ``oor_order``: (4,) amplitude (m) and order of the OOR of each wheel; ``harmonics``:
     (amplitudes, orders, phases), each (4, m), of an arbitrary OOR per wheel; ``transient``:
-    its length (s), default ``solver.transient_s``. With ``solver.unit_start: linear`` the run
+    its length (s), default ``solver.transient_s``; ``wear_wheels``: (4,) booleans, the wheels
+    whose wear is evaluated (default all). With ``solver.unit_start: linear`` the run
     starts on the linear steady response to that OOR, at full amplitude (``start_state``);
     with ``rest`` at the settled state, the OOR ramped in over the first half of
     ``solver.transient_s``."""
@@ -45,7 +46,7 @@ def recording_run(inputs: KernelInputs, settled: SettledState, oor_amp=None, oor
     q, v = start_state(inputs, settled, oor_amp, oor_order, harmonics)
     return run(inputs, q, v, n_transient + n_record, oor_amp=oor_amp, oor_order=oor_order,
                ramp_s=0.0 if inputs.linear_start else 0.5 * inputs.transient_s, record_from_step=n_transient,
-               revolutions=inputs.revolutions, harmonics=harmonics)
+               revolutions=inputs.revolutions, harmonics=harmonics, wear_wheels=wear_wheels)
 
 
 def start_state(inputs: KernelInputs, settled: SettledState, oor_amp=None, oor_order=None,
@@ -126,6 +127,19 @@ class UnitRuns:
     rows: pd.DataFrame | None = None
 
 
+def unit_wear_wheels(case: CaseModel, wheel: str) -> np.ndarray:
+    """(4,) booleans: the wheels whose wear a unit on the excited ``wheel`` evaluates
+    (``solver.wear_wheels``). ``excited``: that wheel, and on a solid axle also the other
+    wheel of its wheelset, whose wear the coupled ETC takes (``etc.coupled``); ``all``: every
+    wheel."""
+    if case.solver.wear_wheels == "all":
+        return np.ones(4, dtype=bool)
+    names = {wheel}
+    if case.vehicle.wheelset == "solid":
+        names.add(wheelset_partner(wheel))
+    return np.array([name in names for name in WHEELS])
+
+
 @threadpool_limits.wrap(limits=1)
 def unit_runs(case: CaseModel | dict, settled: SettledState, wheel: str, orders) -> UnitRuns:
     """The OOR runs of ``orders`` on the excited ``wheel`` from the settled state; they need
@@ -138,11 +152,12 @@ def unit_runs(case: CaseModel | dict, settled: SettledState, wheel: str, orders)
     w_exc = WHEELS.index(wheel)
     amp = np.zeros(4)
     amp[w_exc] = float(case.excitation.amplitude_m)
+    measured = unit_wear_wheels(case, wheel)
     runs = []
     for order in orders:
         t0 = time.perf_counter()
         transient = transient_for(inputs, settled, w_exc, float(order))
-        out = recording_run(inputs, settled, amp, np.full(4, float(order)), transient)
+        out = recording_run(inputs, settled, amp, np.full(4, float(order)), transient, wear_wheels=measured)
         runs.append(OrderRun(int(order), transient, time.perf_counter() - t0, out))
     return UnitRuns(wheel, runs, amplitude_m=float(case.excitation.amplitude_m),
                     speed_mps=float(inputs.params.speed), time_step_s=inputs.dt, n_bins=inputs.n_bins)
