@@ -369,7 +369,9 @@ class SolverModel(_Section):
     is evaluated every ``floor(wear_sample_mm / (V dt))`` steps (0: every step) and laid over
     the material swept in between, centred on the evaluation (``kernel.integrate_kernel``).
     It does not act on the dynamics. The hold attenuates order θ by sinc(θ s / 2r): 0.08 % at
-    order 45 for 1 mm (r = 0.32 m). At R = 60 m (4 steps) E moved by < 0.1 % of max |E| against every step.
+    order 45 for 1 mm (r = 0.32 m). At R = 60 m a step of 1.2e-4 s rolls 0.75 mm, so the wear is
+    evaluated every step (at the 4e-5 s step of before, every 4th: E moved by < 0.1 % of max |E|
+    against every step).
     Keep it below the bin length (2.8 mm at 720 bins)."""
     wear_wheels: Choice(("excited", "all")) = "excited"
     """Wheels whose wear an ETC unit evaluates while it records: ``excited`` (default), the
@@ -377,8 +379,8 @@ class SolverModel(_Section):
     its wheelset, whose wear the coupled ETC takes; ``all``, every wheel (the scheme before the
     key existed: how one wheel's OOR wears the others). The wear does not act on the dynamics,
     so the evaluated wheels' rows are the same bit for bit; the other wheels' rows keep their
-    contact statistics and carry NaN wear. At R = 60 m ``excited`` makes a recording step
-    ≈ 25 % cheaper (docs/performance.md)."""
+    contact statistics and carry NaN wear. At R = 60 m a recording step of a front outer unit
+    costs 118 µs instead of 157 µs (docs/performance.md, "Fifth round")."""
     settle_s: Number = Field(0.3, ge=0.0, le=60.0)
     """True dynamics run from the Newton steady state before the OOR is applied (s): a check
     that the state is steady (the steady state itself does not depend on it)."""

@@ -26,11 +26,12 @@ from tramwear_cli.study.costs import machine_costs, scenario_method
 from tramwear_cli.study.executor import DEFAULT_WORK_MODULE, pending_units, plan_units
 from tramwear_cli.study.store import ResultStore, UnitKey
 
-DEFAULT_UNIT_S = 0.49
-"""Wall time of one work unit without measurements: the median r60 unit (0.39 s simulated,
-default solver: the linear start, one revolution and the automatic step of 1.2e-4 s) in a
-``--jobs 2`` study on the 2-core development machine, idle (alone on one core a unit takes
-0.47 s; README, "Run time")."""
+DEFAULT_UNIT_S = 0.41
+"""Wall time of one work unit without measurements: the median r60 unit (0.378 s simulated,
+default solver: the linear start, one revolution, the automatic step of 1.2e-4 s and the
+excited wheel's wear) in a ``--jobs 2`` study on the 2-core development machine, idle (alone
+on one core a unit takes 0.37 s on the front outer wheel, 0.34 s on the inner; README,
+"Run time")."""
 
 DEFAULT_SETTLE_S = 2.0
 """Wall time of settling one case without measurements, in the same study: relaxation,
