@@ -17,22 +17,6 @@ os.environ["TRAMWEAR_CACHE"] = "off"
 os.environ["TRAMWEAR_COSTS"] = "off"
 
 
-def pytest_configure(config):
-    """With pytest-xdist workers (``-n 2``) and no compiled kernels in numba's cache (a fresh
-    clone, as in CI), compile the simulation's kernels once, here in the controller, before
-    any worker starts: the workers, and the ``tramwear run`` processes that tests start, then
-    load them. Otherwise each of them compiled the same kernels side by side on two cores
-    (the study runner does the same before its workers: ``study.tasks.warm_up_before_workers``)."""
-    if hasattr(config, "workerinput") or not getattr(config.option, "numprocesses", None):
-        return
-    from tramwear_cli.scenario import load_scenario
-    from tramwear_cli.units import work
-
-    if not work.kernels_compiled():
-        scenario = Path(__file__).resolve().parents[1] / "scenarios" / "smoke.yaml"
-        work.warm_up(load_scenario(scenario).cases()[0].to_dict())
-
-
 @pytest.fixture(autouse=True)
 def _no_user_case_cache(monkeypatch):
     """Every test starts with the case cache off (``TRAMWEAR_CACHE=off``)."""
