@@ -48,12 +48,7 @@ import numpy as np
 import pandas as pd
 
 from tramwear_cli.etc.tendency import fourier_coefficient
-
-WHEELSET_WHEELS: dict[str, tuple[str, str]] = {
-    "front": ("front_outer", "front_inner"),
-    "rear": ("rear_outer", "rear_inner"),
-}
-"""The two wheels of each wheelset (docs/conventions.md §1); the first is wheel 0 of H."""
+from tramwear_cli.wheels import WHEELSET_WHEELS
 
 
 def transfer_matrix(rows: pd.DataFrame, order: int, wheels: Sequence[str], *,
